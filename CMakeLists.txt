@@ -1,0 +1,103 @@
+cmake_minimum_required(VERSION 3.20)
+project(ccflutter VERSION 0.1.0 LANGUAGES C CXX)
+
+# Release unless told otherwise: the studies are numerics-heavy.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(CCFLUTTER_MPI "Build the MPI case distributor (Debian OpenMPI)" OFF)
+option(CCFLUTTER_TESTS "Build the Catch2 tests" ON)
+option(CCFLUTTER_BENCH "Build the Google Benchmark benchmarks" OFF)
+option(CCFLUTTER_FUZZ "Build the libFuzzer config-loader target (clang only)" OFF)
+set(CCFLUTTER_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined or thread")
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(fmt REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(SuiteSparseCholmod REQUIRED)   # cmake/FindSuiteSparseCholmod.cmake (no config shipped)
+
+if(CCFLUTTER_SANITIZE)
+  add_compile_options(-fsanitize=${CCFLUTTER_SANITIZE} -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${CCFLUTTER_SANITIZE})
+endif()
+
+# Version and commit, recorded as provenance in every result file.
+execute_process(COMMAND git rev-parse HEAD
+                WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                OUTPUT_VARIABLE CCFLUTTER_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET)
+if(NOT CCFLUTTER_GIT_COMMIT)
+  set(CCFLUTTER_GIT_COMMIT "unknown")
+endif()
+configure_file(cmake/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp @ONLY)
+
+file(GLOB_RECURSE CCFLUTTER_CORE_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/structure/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/aero/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/stability/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/study/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/io/*.cpp)
+
+add_library(ccflutter_core STATIC ${CCFLUTTER_CORE_SOURCES}
+            ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp)
+add_library(ccflutter::core ALIAS ccflutter_core)
+target_compile_features(ccflutter_core PUBLIC cxx_std_17)
+target_compile_options(ccflutter_core PRIVATE -Wall -Wextra)
+target_include_directories(ccflutter_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(ccflutter_core SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(ccflutter_core
+  PUBLIC Eigen3::Eigen fmt::fmt
+  PRIVATE yaml-cpp TBB::tbb ${HDF5_C_LIBRARIES} SuiteSparse::cholmod)
+target_compile_definitions(ccflutter_core PRIVATE ${HDF5_DEFINITIONS})
+if(CCFLUTTER_MPI)
+  find_package(MPI REQUIRED COMPONENTS C)
+  target_compile_definitions(ccflutter_core PUBLIC CCFLUTTER_HAVE_MPI=1)
+  target_link_libraries(ccflutter_core PUBLIC MPI::MPI_C)
+endif()
+
+file(GLOB CCFLUTTER_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
+add_executable(ccflutter ${CCFLUTTER_CLI_SOURCES})
+target_compile_options(ccflutter PRIVATE -Wall -Wextra)
+target_link_libraries(ccflutter PRIVATE ccflutter::core CLI11::CLI11 yaml-cpp)
+
+if(CCFLUTTER_TESTS)
+  find_package(Catch2 2 REQUIRED)
+  include(CTest)
+  include(Catch)
+  add_library(ccflutter_test_main STATIC tests/test_main.cpp)
+  target_link_libraries(ccflutter_test_main PUBLIC Catch2::Catch2 ccflutter::core)
+  target_compile_definitions(ccflutter_test_main PUBLIC
+    CCFLUTTER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    CCFLUTTER_EXECUTABLE="$<TARGET_FILE:ccflutter>")
+  foreach(layer core structure aero stability study io integration regression)
+    file(GLOB layer_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/${layer}/test_*.cpp)
+    if(layer_tests)
+      add_executable(test_${layer} ${layer_tests})
+      target_compile_options(test_${layer} PRIVATE -Wall -Wextra)
+      target_link_libraries(test_${layer} PRIVATE ccflutter_test_main yaml-cpp TBB::tbb
+                            ${HDF5_C_LIBRARIES})
+      target_include_directories(test_${layer} SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+      add_dependencies(test_${layer} ccflutter)
+      catch_discover_tests(test_${layer} TEST_PREFIX "${layer}: "
+                           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                           PROPERTIES TIMEOUT 900)
+    endif()
+  endforeach()
+endif()
+
+if(CCFLUTTER_BENCH)
+  find_package(benchmark REQUIRED)
+  file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+  add_executable(ccflutter_bench ${bench_sources})
+  target_link_libraries(ccflutter_bench PRIVATE ccflutter::core benchmark::benchmark)
+  target_compile_definitions(ccflutter_bench PRIVATE
+    CCFLUTTER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+endif()

@@ -1,0 +1,64 @@
+#pragma once
+// Section (2-D) unsteady aerodynamics in coefficient form: MODEL.md §3, paper Eqs. 3-5.
+//
+//   x' = A x + B u,   u = [alpha, q]   alpha at the quarter chord [rad], q = theta_dot c / V
+//   y  = C x + D u,   y = [c_hat, C_L^I, C_M^nc]
+//
+// c_hat is the circulatory lift per unit lift slope (C_L^C = lift_slope * c_hat), so that the
+// elastic-axis moment needs only lift_slope and moment_slope, never x_ac (MODEL §2). C_L^I is the
+// impulsive lift, C_M^nc the sum of the moments about the quarter chord that are not carried by
+// the circulatory lift (Leishman: C_M^C + C_M^I; Wagner and quasi-steady: 0, their apparent mass
+// is dimensional, see strip.hpp). Time is in seconds; V, M are the normal components (MODEL §0).
+
+#include <Eigen/Dense>
+
+namespace ccflutter::aero {
+
+enum class AeroModel { Leishman, Wagner, QuasiSteady };
+const char* to_string(AeroModel m);
+
+/// Leishman (1988) indicial coefficients, defaults of MODEL §3.
+struct IndicialCoefficients {
+  double A1 = 0.3, b1 = 0.14, A2 = 0.7, b2 = 0.53;  ///< circulatory lift
+  double A3 = 1.5, b3 = 0.25, A4 = -0.5, b4 = 0.1;  ///< impulsive alpha-moment
+  double A5 = 1.0, b5 = 5.0;                        ///< circulatory pitch-rate moment
+  double kappa = 1.0;                               ///< empirical factor on the K's
+};
+
+/// Lowest normal Mach number of the compressible model (MODEL §3).
+constexpr double kLeishmanMinMach = 0.05;
+/// Mach numbers at or above this are rejected (strip theory, subsonic only).
+constexpr double kMaxMach = 0.95;
+
+/// Steady section data at the operating point [per rad].
+struct SectionAirfoil {
+  double lift_slope = 2.0 * 3.14159265358979323846;  ///< dCl/dalpha
+  double moment_slope = 0.0;  ///< dCm_c/4/dalpha = lift_slope (1/4 - x_ac)
+  /// Slope in Leishman's circulatory pitch-rate couple C_M^C = -(slope/16) ... (Eq. 3b);
+  /// the unblown slope by default (MODEL §3, aero.pitch_rate_moment).
+  double pitch_rate_lift_slope = 2.0 * 3.14159265358979323846;
+};
+
+/// Flow normal to the elastic axis at a section.
+struct SectionFlow {
+  double velocity;        ///< V_n [ft/s or m/s], > 0
+  double mach;            ///< M_n
+  double chord;           ///< chord normal to the EA [ft or m]
+  double density;         ///< [slug/ft^3 or kg/m^3]
+};
+
+/// A linear state-space section model (see the file comment for the meaning of rows).
+struct SectionStateSpace {
+  Eigen::MatrixXd A;  ///< n x n [1/s]
+  Eigen::MatrixXd B;  ///< n x 2
+  Eigen::MatrixXd C;  ///< 3 x n, rows c_hat, C_L^I, C_M^nc
+  Eigen::MatrixXd D;  ///< 3 x 2
+};
+
+/// The section model of `model` (Leishman 8 states, Wagner 2 states, quasi-steady 0 states).
+/// Throws ccflutter::Error for Leishman below kLeishmanMinMach or at/above kMaxMach.
+SectionStateSpace section_state_space(AeroModel model, const SectionAirfoil& airfoil,
+                                      const SectionFlow& flow,
+                                      const IndicialCoefficients& coefficients = {});
+
+}  // namespace ccflutter::aero

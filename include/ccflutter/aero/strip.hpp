@@ -1,0 +1,47 @@
+#pragma once
+// Strip (element Gauss point) loads in dimensional form: MODEL.md §2, paper Eqs. 6-7, 11-15.
+//
+// Local kinematics at the Gauss point r = [w, w', phi] (EA displacement up, its slope along the
+// EA, elastic twist nose up). Loads per unit length [L, M_ea] (lift up, moment about the EA nose up):
+//
+//   x' = A x + Br r + Bv r'
+//   [L, M_ea] = C x + Dr r + Dv r' + Da r''
+//
+// with alpha = phi - w' tan(sweep) - w'/V_n - (b/V_n)(1/2 + a) phi',  q = c phi' / V_n,
+// L = q_n c C_L, M_ea = q_n c^2 C_Mea, C_Mea = C_L^C (x_ea - x_ac) + C_L^I (x_ea - 1/4) + C_M^nc,
+// and for Wagner and quasi-steady the Theodorsen apparent-mass terms (Da holds their
+// accelerations, which the stability layer moves into the mass matrix).
+
+#include <Eigen/Dense>
+
+#include "ccflutter/aero/section_model.hpp"
+
+namespace ccflutter::aero {
+
+/// Section geometry normal to the elastic axis.
+struct StripGeometry {
+  double chord;         ///< c [ft or m]
+  double elastic_axis;  ///< a: EA aft of mid-chord [semichords]
+  double sweep;         ///< sweep angle [rad], positive aft
+};
+
+struct StripAero {
+  Eigen::MatrixXd A;                ///< n x n [1/s]
+  Eigen::MatrixXd Br;               ///< n x 3, state input from r
+  Eigen::MatrixXd Bv;               ///< n x 3, state input from r'
+  Eigen::MatrixXd C;                ///< 2 x n, loads from the states
+  Eigen::Matrix<double, 2, 3> Dr;   ///< loads from r
+  Eigen::Matrix<double, 2, 3> Dv;   ///< loads from r'
+  Eigen::Matrix<double, 2, 3> Da;   ///< loads from r'' (apparent mass; zero for Leishman)
+};
+
+StripAero strip_aero(AeroModel model, const SectionAirfoil& airfoil, const SectionFlow& flow,
+                     const StripGeometry& geometry, const IndicialCoefficients& coefficients = {});
+
+/// Kinematic input matrices of Eq. 11: u = [alpha, q] = K0 r + K1 r' (2 x 3 each).
+struct StripKinematics {
+  Eigen::Matrix<double, 2, 3> K0, K1;
+};
+StripKinematics strip_kinematics(const SectionFlow& flow, const StripGeometry& geometry);
+
+}  // namespace ccflutter::aero

@@ -1,0 +1,24 @@
+#pragma once
+// Quasi-steady horizontal tail (MODEL.md §2): alpha_t = theta0 - (w0' - y_t theta0')/V,
+// lift L_t = q S_t a_t alpha_t with half the tail area; it adds L_t to the w0 force and
+// -y_t L_t to the theta0 moment. Freestream dynamic pressure (unswept tail), no downwash.
+
+#include <Eigen/Dense>
+
+namespace ccflutter::aero {
+
+struct TailProperties {
+  double area;        ///< whole horizontal tail [ft^2 or m^2]
+  double arm;         ///< y_t, aft of the aircraft CG [ft or m]
+  double lift_slope;  ///< a_t [per rad]
+};
+
+/// Generalised loads of the half tail on [w0, theta0]: Q = stiffness [w0, theta0] + damping [w0', theta0'].
+struct TailLoads {
+  Eigen::Matrix2d stiffness;
+  Eigen::Matrix2d damping;
+};
+
+TailLoads tail_loads(const TailProperties& tail, double velocity, double density);
+
+}  // namespace ccflutter::aero
