@@ -22,6 +22,8 @@ find_package(TBB REQUIRED)
 find_package(fmt REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(SuiteSparseCholmod REQUIRED)   # cmake/FindSuiteSparseCholmod.cmake (no config shipped)
+find_package(OpenSSL REQUIRED)            # SHA-256 for case keys and file content hashes
+find_package(nlohmann_json 3 REQUIRED)   # JSON output (summary --json, modes --json, ...)
 
 if(CCFLUTTER_SANITIZE)
   add_compile_options(-fsanitize=${CCFLUTTER_SANITIZE} -fno-omit-frame-pointer -g)
@@ -55,7 +57,7 @@ target_include_directories(ccflutter_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_include_directories(ccflutter_core SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(ccflutter_core
   PUBLIC Eigen3::Eigen fmt::fmt
-  PRIVATE yaml-cpp TBB::tbb ${HDF5_C_LIBRARIES} SuiteSparse::cholmod)
+  PRIVATE yaml-cpp TBB::tbb ${HDF5_C_LIBRARIES} SuiteSparse::cholmod OpenSSL::Crypto)
 target_compile_definitions(ccflutter_core PRIVATE ${HDF5_DEFINITIONS})
 if(CCFLUTTER_MPI)
   find_package(MPI REQUIRED COMPONENTS C)
@@ -66,7 +68,7 @@ endif()
 file(GLOB CCFLUTTER_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(ccflutter ${CCFLUTTER_CLI_SOURCES})
 target_compile_options(ccflutter PRIVATE -Wall -Wextra)
-target_link_libraries(ccflutter PRIVATE ccflutter::core CLI11::CLI11 yaml-cpp)
+target_link_libraries(ccflutter PRIVATE ccflutter::core CLI11::CLI11 yaml-cpp nlohmann_json::nlohmann_json)
 
 if(CCFLUTTER_TESTS)
   find_package(Catch2 2 REQUIRED)

@@ -4,9 +4,9 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake git pkg-config
+  build-essential cmake git pkg-config libssl-dev
   libeigen3-dev libyaml-cpp-dev libsuitesparse-dev libhdf5-dev hdf5-tools
-  libcli11-dev catch2 libtbb-dev libspectra-dev libfmt-dev
+  libcli11-dev catch2 libtbb-dev libspectra-dev libfmt-dev nlohmann-json3-dev
   libopenmpi-dev openmpi-bin libbenchmark-dev
   python3-h5py python3-numpy python3-matplotlib
 )

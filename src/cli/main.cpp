@@ -1,3 +1,51 @@
-// ccflutter command line (placeholder until the subcommands land).
-#include <cstdio>
-int main() { std::puts("ccflutter"); return 0; }
+// ccflutter: aeroelastic stability (flutter) studies of aircraft with circulation-control wings.
+#include <iostream>
+
+#include "commands.hpp"
+#include "ccflutter/core/error.hpp"
+#include "ccflutter/core/version.hpp"
+
+namespace ccflutter::cli {
+
+int guarded(const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const InputError& e) {
+    for (const auto& d : e.diagnostics()) std::cerr << d.str() << '\n';
+    return kInvalidInput;
+  } catch (const IoError& e) {
+    std::cerr << "ccflutter: " << describe(e) << '\n';
+    return kInternalError;
+  } catch (const std::exception& e) {
+    std::cerr << "ccflutter: internal error: " << describe(e) << '\n';
+    return kInternalError;
+  }
+}
+
+}  // namespace ccflutter::cli
+
+int main(int argc, char** argv) {
+  using namespace ccflutter::cli;
+  CLI::App app{
+      "ccflutter: aeroelastic stability of aircraft with circulation-control wings.\n"
+      "Root loci of the modes against airspeed, flutter and divergence points, batch studies."};
+  app.set_version_flag("--version", std::string(ccflutter::software_version()) + " (" +
+                                        ccflutter::git_commit() + ")");
+  app.require_subcommand(1);
+  std::vector<Command> commands = {add_validate(app), add_modes(app)};
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kInvalidInput;
+  }
+  for (const auto& c : commands)
+    if (c.app->parsed()) return guarded(c.run);
+  return kInvalidInput;
+}

@@ -1,0 +1,67 @@
+#pragma once
+// Everything the physics needs to know about one case, in the units of the case. Built by the
+// study layer from a config; the physics layers never see YAML.
+
+#include <optional>
+#include <vector>
+
+#include "ccflutter/aero/airfoil_table.hpp"
+#include "ccflutter/aero/blowing.hpp"
+#include "ccflutter/aero/section_model.hpp"
+#include "ccflutter/aero/tail.hpp"
+#include "ccflutter/core/units.hpp"
+#include "ccflutter/structure/properties.hpp"
+#include "ccflutter/structure/structural_model.hpp"
+
+namespace ccflutter::stability {
+
+/// How structural damping enters (MODEL.md §4).
+enum class StructuralDampingModel {
+  Threshold,  ///< eigenvalues without it; a mode is unstable where zeta < -zeta_s (paper)
+  Modal,      ///< adds 2 zeta_s w_i to the modal damping (to verify required damping)
+};
+
+/// Below the compressible model's lowest normal Mach number (MODEL.md §3).
+enum class LowMachPolicy { Error, Incompressible };
+
+/// Which slope enters Leishman's circulatory pitch-rate couple (MODEL.md §3).
+enum class PitchRateMoment { Unblown, Table };
+
+struct FlightCondition {
+  double density;                ///< [slug/ft^3 or kg/m^3]
+  double speed_of_sound;         ///< [ft/s or m/s]
+  std::vector<double> velocities;  ///< true airspeeds, strictly increasing [ft/s or m/s]
+  double alpha_deg = 0.0;        ///< wing angle of attack: picks the airfoil data point [deg]
+};
+
+struct AeroOptions {
+  aero::AeroModel model = aero::AeroModel::Leishman;
+  PitchRateMoment pitch_rate_moment = PitchRateMoment::Unblown;
+  LowMachPolicy low_mach = LowMachPolicy::Error;
+  aero::IndicialCoefficients coefficients;
+};
+
+/// Mode-tracking controls (stability/tracking.hpp).
+struct TrackingOptions {
+  double min_confidence = 0.3;  ///< below this a step is halved locally
+  int max_halvings = 6;         ///< then the point is flagged
+};
+
+struct CaseDefinition {
+  UnitSystem units = UnitSystem::US;
+  structure::Support support = structure::Support::Cantilever;
+  structure::WingProperties wing{};            ///< cantilever and aircraft
+  structure::SectionProperties section{};      ///< section model
+  std::optional<structure::FuselageProperties> fuselage;  ///< aircraft
+  std::optional<aero::TailProperties> tail;     ///< aircraft, optional
+  aero::Airfoil airfoil;
+  aero::Blowing blowing;
+  double structural_damping = 0.0;  ///< zeta_s, fraction of critical
+  FlightCondition flight{};
+  AeroOptions aero;
+  int elastic_modes = 3;
+  StructuralDampingModel damping_model = StructuralDampingModel::Threshold;
+  TrackingOptions tracking;
+};
+
+}  // namespace ccflutter::stability

@@ -1,0 +1,18 @@
+#pragma once
+// The structural part of a case: FE model and retained modes. It depends only on the structural
+// inputs, so the runner shares one per distinct structure across cases (DESIGN.md §1).
+
+#include "ccflutter/stability/case_definition.hpp"
+#include "ccflutter/structure/modes.hpp"
+#include "ccflutter/structure/structural_model.hpp"
+
+namespace ccflutter::stability {
+
+struct StructuralCase {
+  structure::StructuralModel model;
+  structure::ModalBasis basis;
+};
+
+StructuralCase build_structure(const CaseDefinition& c);
+
+}  // namespace ccflutter::stability

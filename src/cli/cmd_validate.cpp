@@ -1,0 +1,23 @@
+#include <iostream>
+
+#include "commands.hpp"
+#include "ccflutter/study/loader.hpp"
+
+namespace ccflutter::cli {
+
+Command add_validate(CLI::App& app) {
+  auto* sub = app.add_subcommand("validate", "Parse and check a config or study; list every problem");
+  auto file = std::make_shared<std::string>();
+  auto sets = std::make_shared<std::vector<std::string>>();
+  sub->add_option("FILE", *file, "aircraft config or study YAML")->required();
+  sub->add_option("--set", *sets, "override key.path=value (YAML value) in every case");
+  return {sub, [file, sets] {
+            study::InputCache cache;
+            const auto loaded = study::load_and_validate(*file, *sets, cache);
+            std::cout << *file << ": " << loaded.configs.size()
+                      << (loaded.configs.size() == 1 ? " case" : " cases") << ", valid\n";
+            return kOk;
+          }};
+}
+
+}  // namespace ccflutter::cli

@@ -1,0 +1,28 @@
+#pragma once
+// Subcommands of the ccflutter executable. Each registers itself on the CLI11 app and returns
+// the process exit code (DESIGN.md §3): 0 ok, 1 some cases failed, 2 invalid input,
+// 3 internal or I/O error, 130 interrupted.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace ccflutter::cli {
+
+enum ExitCode { kOk = 0, kCasesFailed = 1, kInvalidInput = 2, kInternalError = 3, kInterrupted = 130 };
+
+/// A registered subcommand: its CLI11 app and what runs it.
+struct Command {
+  CLI::App* app;
+  std::function<int()> run;
+};
+
+Command add_validate(CLI::App& app);
+Command add_modes(CLI::App& app);
+
+/// Run `body`, mapping exceptions to exit codes and printing them to stderr.
+int guarded(const std::function<int()>& body);
+
+}  // namespace ccflutter::cli
