@@ -13,9 +13,9 @@ enum class Interpolation { Bilinear, Monotone };  ///< Monotone: tensor-product 
 enum class Extrapolation { Error, Clamp };
 
 struct AirfoilTable {
-  std::string name;         ///< airfoil_table
+  std::string name;  ///< airfoil_table
   std::string description;
-  std::string source;       ///< how the numbers were made
+  std::string source;         ///< how the numbers were made
   std::vector<double> alpha;  ///< [deg], strictly increasing; size 1 for a table at one alpha
   std::vector<double> mach;   ///< strictly increasing
   std::vector<double> cmu;    ///< strictly increasing
@@ -37,13 +37,15 @@ struct AirfoilPoint {
 };
 
 /// Interpolated slopes; outside the grid throws ccflutter::Error unless the table clamps.
+/// A one-alpha table answers only at its alpha (within 1e-9 deg, never clamped); several alphas
+/// are interpolated linearly. Only the shapes are checked here: run problems() once on loading.
 AirfoilPoint lookup(const AirfoilTable& table, double mach, double cmu, double alpha_deg);
 
 /// A wing's airfoil: a shared table, or constant slopes.
 struct Airfoil {
-  std::shared_ptr<const AirfoilTable> table;  ///< null for a constant airfoil
+  std::shared_ptr<const AirfoilTable> table;         ///< null for a constant airfoil
   double lift_slope = 2.0 * 3.14159265358979323846;  ///< constant airfoil [per rad]
-  double moment_slope = 0.0;                          ///< constant airfoil [per rad]
+  double moment_slope = 0.0;                         ///< constant airfoil [per rad]
 
   AirfoilPoint at(double mach, double cmu, double alpha_deg) const;
 };

@@ -31,7 +31,9 @@ double cmu_mach2_from_pressure_ratio(double pressure_ratio, double slot_height_r
 /// Inverse of cmu_mach2_from_pressure_ratio (monotone; bracketed root finding).
 double pressure_ratio_from_cmu_mach2(double cmu_mach2, double slot_height_ratio);
 
-/// Spanwise factor at element `element` of `elements` (midpoint span fraction (e+1/2)/elements).
+/// Spanwise factor at element `element` of `elements`: empty -> 1, one value -> that value,
+/// `elements` values -> one per element, otherwise stations equally spaced root to tip,
+/// interpolated linearly at the midpoint span fraction (e+1/2)/elements.
 double spanwise_factor(const Blowing& blowing, int element, int elements);
 
 /// C_mu at normal Mach `mach` (based on q_n) for an element.

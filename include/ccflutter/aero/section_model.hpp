@@ -33,7 +33,7 @@ constexpr double kMaxMach = 0.95;
 /// Steady section data at the operating point [per rad].
 struct SectionAirfoil {
   double lift_slope = 2.0 * 3.14159265358979323846;  ///< dCl/dalpha
-  double moment_slope = 0.0;  ///< dCm_c/4/dalpha = lift_slope (1/4 - x_ac)
+  double moment_slope = 0.0;                         ///< dCm_c/4/dalpha = lift_slope (1/4 - x_ac)
   /// Slope in Leishman's circulatory pitch-rate couple C_M^C = -(slope/16) ... (Eq. 3b);
   /// the unblown slope by default (MODEL §3, aero.pitch_rate_moment).
   double pitch_rate_lift_slope = 2.0 * 3.14159265358979323846;
@@ -41,10 +41,10 @@ struct SectionAirfoil {
 
 /// Flow normal to the elastic axis at a section.
 struct SectionFlow {
-  double velocity;        ///< V_n [ft/s or m/s], > 0
-  double mach;            ///< M_n
-  double chord;           ///< chord normal to the EA [ft or m]
-  double density;         ///< [slug/ft^3 or kg/m^3]
+  double velocity;  ///< V_n [ft/s or m/s], > 0
+  double mach;      ///< M_n
+  double chord;     ///< chord normal to the EA [ft or m]
+  double density;   ///< [slug/ft^3 or kg/m^3]
 };
 
 /// A linear state-space section model (see the file comment for the meaning of rows).
@@ -56,7 +56,8 @@ struct SectionStateSpace {
 };
 
 /// The section model of `model` (Leishman 8 states, Wagner 2 states, quasi-steady 0 states).
-/// Throws ccflutter::Error for Leishman below kLeishmanMinMach or at/above kMaxMach.
+/// Throws ccflutter::Error for Leishman below kLeishmanMinMach or at/above kMaxMach, and for
+/// every model when the velocity or the chord is not > 0. Wagner and quasi-steady ignore M.
 SectionStateSpace section_state_space(AeroModel model, const SectionAirfoil& airfoil,
                                       const SectionFlow& flow,
                                       const IndicialCoefficients& coefficients = {});

@@ -3,7 +3,8 @@
 // reduced frequencies k = w b / V and indicial (step) responses at s = 2 V t / c, with inputs
 // alpha at the quarter chord and q = theta_dot c / V and moments about the quarter chord.
 // Wagner and quasi-steady include their apparent mass in the transfer functions; the step
-// responses omit the impulse (a Dirac delta at s = 0) of the apparent mass.
+// responses omit the impulse (a Dirac delta at s = 0) of the apparent mass but keep its
+// non-impulsive pitch-rate couple -(pi/8) q in CM_q. s = infinity gives the steady values.
 
 #include <complex>
 #include <vector>

@@ -2,12 +2,14 @@
 // Strip (element Gauss point) loads in dimensional form: MODEL.md §2, paper Eqs. 6-7, 11-15.
 //
 // Local kinematics at the Gauss point r = [w, w', phi] (EA displacement up, its slope along the
-// EA, elastic twist nose up). Loads per unit length [L, M_ea] (lift up, moment about the EA nose up):
+// EA, elastic twist nose up). Loads per unit length [L, M_ea] (lift up, moment about the EA nose
+// up):
 //
-//   x' = A x + Br r + Bv r'
-//   [L, M_ea] = C x + Dr r + Dv r' + Da r''
+//   x_dot = A x + Br r + Bv r_dot
+//   [L, M_ea] = C x + Dr r + Dv r_dot + Da r_ddot        (dots: time derivatives)
 //
-// with alpha = phi - w' tan(sweep) - w'/V_n - (b/V_n)(1/2 + a) phi',  q = c phi' / V_n,
+// with alpha = phi - w' tan(sweep) - w_dot/V_n - (b/V_n)(1/2 + a) phi_dot,  q = c phi_dot / V_n
+// (w' = dw/ds is the slope along the EA; MODEL §2 corrects the sign of a in the paper's Eq. 7),
 // L = q_n c C_L, M_ea = q_n c^2 C_Mea, C_Mea = C_L^C (x_ea - x_ac) + C_L^I (x_ea - 1/4) + C_M^nc,
 // and for Wagner and quasi-steady the Theodorsen apparent-mass terms (Da holds their
 // accelerations, which the stability layer moves into the mass matrix).
@@ -26,19 +28,21 @@ struct StripGeometry {
 };
 
 struct StripAero {
-  Eigen::MatrixXd A;                ///< n x n [1/s]
-  Eigen::MatrixXd Br;               ///< n x 3, state input from r
-  Eigen::MatrixXd Bv;               ///< n x 3, state input from r'
-  Eigen::MatrixXd C;                ///< 2 x n, loads from the states
-  Eigen::Matrix<double, 2, 3> Dr;   ///< loads from r
-  Eigen::Matrix<double, 2, 3> Dv;   ///< loads from r'
-  Eigen::Matrix<double, 2, 3> Da;   ///< loads from r'' (apparent mass; zero for Leishman)
+  Eigen::MatrixXd A;               ///< n x n [1/s]
+  Eigen::MatrixXd Br;              ///< n x 3, state input from r
+  Eigen::MatrixXd Bv;              ///< n x 3, state input from r_dot
+  Eigen::MatrixXd C;               ///< 2 x n, loads from the states
+  Eigen::Matrix<double, 2, 3> Dr;  ///< loads from r
+  Eigen::Matrix<double, 2, 3> Dv;  ///< loads from r_dot
+  Eigen::Matrix<double, 2, 3> Da;  ///< loads from r_ddot (apparent mass; zero for Leishman)
 };
 
+/// Strip loads per unit length [lbf/ft, lbf ft/ft or N/m, N m/m]; flow.chord must equal
+/// geometry.chord. Throws ccflutter::Error as section_state_space() and for |sweep| >= 90 deg.
 StripAero strip_aero(AeroModel model, const SectionAirfoil& airfoil, const SectionFlow& flow,
                      const StripGeometry& geometry, const IndicialCoefficients& coefficients = {});
 
-/// Kinematic input matrices of Eq. 11: u = [alpha, q] = K0 r + K1 r' (2 x 3 each).
+/// Kinematic input matrices of Eq. 11: u = [alpha, q] = K0 r + K1 r_dot (2 x 3 each).
 struct StripKinematics {
   Eigen::Matrix<double, 2, 3> K0, K1;
 };

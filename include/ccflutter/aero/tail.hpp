@@ -1,5 +1,5 @@
 #pragma once
-// Quasi-steady horizontal tail (MODEL.md §2): alpha_t = theta0 - (w0' - y_t theta0')/V,
+// Quasi-steady horizontal tail (MODEL.md §2): alpha_t = theta0 - (w0_dot - y_t theta0_dot)/V,
 // lift L_t = q S_t a_t alpha_t with half the tail area; it adds L_t to the w0 force and
 // -y_t L_t to the theta0 moment. Freestream dynamic pressure (unswept tail), no downwash.
 
@@ -13,7 +13,8 @@ struct TailProperties {
   double lift_slope;  ///< a_t [per rad]
 };
 
-/// Generalised loads of the half tail on [w0, theta0]: Q = stiffness [w0, theta0] + damping [w0', theta0'].
+/// Generalised loads of the half tail on [w0, theta0]:
+/// Q = stiffness [w0, theta0] + damping [w0_dot, theta0_dot].
 struct TailLoads {
   Eigen::Matrix2d stiffness;
   Eigen::Matrix2d damping;

@@ -1,0 +1,268 @@
+#include "ccflutter/aero/airfoil_table.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "ccflutter/core/error.hpp"
+
+namespace ccflutter::aero {
+
+namespace {
+
+// ---- validation --------------------------------------------------------------------------
+
+void check_grid(const std::vector<double>& grid, const char* name, std::vector<std::string>& out) {
+  if (grid.empty()) {
+    out.push_back(fmt::format("{} grid is empty", name));
+    return;
+  }
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    if (!std::isfinite(grid[i])) {
+      out.push_back(fmt::format("{} grid value {} at index {} is not finite", name, grid[i], i));
+      return;
+    }
+    if (i > 0 && !(grid[i] > grid[i - 1])) {
+      out.push_back(fmt::format("{} grid is not strictly increasing: {} at index {} follows {}",
+                                name, grid[i], i, grid[i - 1]));
+      return;
+    }
+  }
+}
+
+std::size_t cell_count(const AirfoilTable& t) {
+  return t.alpha.size() * t.mach.size() * t.cmu.size();
+}
+
+void check_column(const AirfoilTable& t, const std::vector<double>& column, const char* name,
+                  std::vector<std::string>& out) {
+  const std::size_t expected = cell_count(t);
+  if (column.size() != expected) {
+    out.push_back(fmt::format("{} holds {} values, expected alpha x mach x cmu = {} x {} x {} = {}",
+                              name, column.size(), t.alpha.size(), t.mach.size(), t.cmu.size(),
+                              expected));
+    return;
+  }
+  std::size_t bad = 0, first = 0;
+  for (std::size_t n = 0; n < column.size(); ++n) {
+    if (!std::isfinite(column[n]) && bad++ == 0) first = n;
+  }
+  if (bad == 0) return;
+  const std::size_t nc = t.cmu.size(), nm = t.mach.size();
+  out.push_back(fmt::format(
+      "{} has {} non-finite value(s), the first ({}) at alpha {}, mach {}, cmu {}", name, bad,
+      column[first], t.alpha[first / (nm * nc)], t.mach[(first / nc) % nm], t.cmu[first % nc]));
+}
+
+std::string joined_problems(const AirfoilTable& t) {
+  std::string text;
+  for (const auto& p : t.problems()) text += (text.empty() ? "" : "; ") + p;
+  return text;
+}
+
+// ---- grid location -----------------------------------------------------------------------
+
+/// Position of a value on a grid: lower node `i` and fraction `t` in [0, 1] of the cell.
+struct GridPosition {
+  std::size_t i = 0;
+  double t = 0.0;
+  double value = 0.0;  ///< the (possibly clamped) coordinate
+};
+
+GridPosition locate(const std::vector<double>& grid, double value, const char* quantity,
+                    const AirfoilTable& table, bool& clamped) {
+  if (!std::isfinite(value)) {
+    throw Error(
+        fmt::format("airfoil table '{}': {} {} is not finite", table.name, quantity, value));
+  }
+  const double lo = grid.front(), hi = grid.back();
+  // Round-off allowance, so that a coordinate computed to land on an edge node is inside.
+  const double tol = 1e-12 * std::max({1.0, std::abs(lo), std::abs(hi)});
+  GridPosition p;
+  p.value = value;
+  if (value < lo - tol || value > hi + tol) {
+    if (table.extrapolation == Extrapolation::Error) {
+      throw Error(fmt::format(
+          "airfoil table '{}': {} {} is outside the grid [{}, {}] (extrapolation: error; "
+          "extrapolation: clamp would hold the edge values)",
+          table.name, quantity, value, lo, hi));
+    }
+    clamped = true;
+  }
+  p.value = std::clamp(value, lo, hi);
+  if (grid.size() == 1) return p;
+  const auto upper = std::upper_bound(grid.begin(), grid.end(), p.value);
+  p.i =
+      std::min<std::size_t>(std::max<std::ptrdiff_t>(upper - grid.begin() - 1, 0), grid.size() - 2);
+  p.t = (p.value - grid[p.i]) / (grid[p.i + 1] - grid[p.i]);
+  return p;
+}
+
+// ---- monotone cubic (PCHIP, Fritsch-Carlson) -----------------------------------------------
+
+/// Up to 4 grid nodes around the cell [i, i+1]: i-1..i+2 where they exist; `k` is the local
+/// index of node i. With the neighbours present the node slopes equal those of a global PCHIP.
+struct Stencil {
+  std::size_t first = 0, count = 1, k = 0;
+};
+
+Stencil make_stencil(std::size_t n, std::size_t i) {
+  if (n == 1) return {};
+  Stencil s;
+  s.first = i > 0 ? i - 1 : 0;
+  const std::size_t last = std::min(n - 1, i + 2);
+  s.count = last - s.first + 1;
+  s.k = i - s.first;
+  return s;
+}
+
+int sign(double v) { return (v > 0.0) - (v < 0.0); }
+
+/// Interior node slope: weighted harmonic mean of the secants, 0 at a local extremum.
+double interior_slope(double h_left, double d_left, double h_right, double d_right) {
+  if (sign(d_left) * sign(d_right) <= 0) return 0.0;
+  const double w1 = 2.0 * h_right + h_left, w2 = h_right + 2.0 * h_left;
+  return (w1 + w2) / (w1 / d_left + w2 / d_right);
+}
+
+/// End node slope: three-point formula limited to keep the end interval monotone.
+/// (h0, d0) is the end interval, (h1, d1) its neighbour.
+double end_slope(double h0, double d0, double h1, double d1) {
+  double d = ((2.0 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
+  if (sign(d) != sign(d0)) {
+    d = 0.0;
+  } else if (sign(d0) != sign(d1) && std::abs(d) > 3.0 * std::abs(d0)) {
+    d = 3.0 * d0;
+  }
+  return d;
+}
+
+/// PCHIP value at x in the stencil's cell [xs[k], xs[k+1]] (m = 1..4 nodes).
+double pchip(const double* xs, const double* ys, std::size_t m, std::size_t k, double x) {
+  if (m == 1) return ys[0];
+  std::array<double, 3> h{}, d{};
+  for (std::size_t j = 0; j + 1 < m; ++j) {
+    h[j] = xs[j + 1] - xs[j];
+    d[j] = (ys[j + 1] - ys[j]) / h[j];
+  }
+  if (m == 2) return ys[0] + d[0] * (x - xs[0]);
+  double s0, s1;  // slopes at the cell's nodes k and k+1
+  if (k > 0) {
+    s0 = interior_slope(h[k - 1], d[k - 1], h[k], d[k]);
+  } else {
+    s0 = end_slope(h[0], d[0], h[1], d[1]);
+  }
+  if (k + 2 < m) {
+    s1 = interior_slope(h[k], d[k], h[k + 1], d[k + 1]);
+  } else {
+    s1 = end_slope(h[k], d[k], h[k - 1], d[k - 1]);
+  }
+  const double hk = h[k], t = (x - xs[k]) / hk;
+  const double t2 = t * t, t3 = t2 * t;
+  return (2 * t3 - 3 * t2 + 1) * ys[k] + (t3 - 2 * t2 + t) * hk * s0 +
+         (-2 * t3 + 3 * t2) * ys[k + 1] + (t3 - t2) * hk * s1;
+}
+
+// ---- interpolation on one alpha slice ------------------------------------------------------
+
+struct SlicePoint {
+  GridPosition mach, cmu;
+};
+
+double cell(const AirfoilTable& t, const std::vector<double>& column, std::size_t ia,
+            std::size_t im, std::size_t ic) {
+  return column[(ia * t.mach.size() + im) * t.cmu.size() + ic];
+}
+
+double bilinear(const AirfoilTable& t, const std::vector<double>& column, std::size_t ia,
+                const SlicePoint& p) {
+  const std::size_t im1 = std::min(p.mach.i + 1, t.mach.size() - 1);
+  const std::size_t ic1 = std::min(p.cmu.i + 1, t.cmu.size() - 1);
+  const double tm = p.mach.t, tc = p.cmu.t;
+  const double low =
+      (1 - tc) * cell(t, column, ia, p.mach.i, p.cmu.i) + tc * cell(t, column, ia, p.mach.i, ic1);
+  const double high =
+      (1 - tc) * cell(t, column, ia, im1, p.cmu.i) + tc * cell(t, column, ia, im1, ic1);
+  return (1 - tm) * low + tm * high;
+}
+
+/// Tensor-product PCHIP: along C_mu on each Mach node of the stencil, then along Mach.
+double monotone(const AirfoilTable& t, const std::vector<double>& column, std::size_t ia,
+                const SlicePoint& p) {
+  const Stencil sm = make_stencil(t.mach.size(), p.mach.i);
+  const Stencil sc = make_stencil(t.cmu.size(), p.cmu.i);
+  std::array<double, 4> along_mach{}, row{};
+  for (std::size_t r = 0; r < sm.count; ++r) {
+    for (std::size_t j = 0; j < sc.count; ++j) {
+      row[j] = cell(t, column, ia, sm.first + r, sc.first + j);
+    }
+    along_mach[r] = pchip(&t.cmu[sc.first], row.data(), sc.count, sc.k, p.cmu.value);
+  }
+  return pchip(&t.mach[sm.first], along_mach.data(), sm.count, sm.k, p.mach.value);
+}
+
+double interpolate(const AirfoilTable& t, const std::vector<double>& column, std::size_t ia,
+                   const SlicePoint& p) {
+  return t.interpolation == Interpolation::Monotone ? monotone(t, column, ia, p)
+                                                    : bilinear(t, column, ia, p);
+}
+
+}  // namespace
+
+std::vector<std::string> AirfoilTable::problems() const {
+  std::vector<std::string> out;
+  check_grid(alpha, "alpha", out);
+  check_grid(mach, "mach", out);
+  check_grid(cmu, "cmu", out);
+  check_column(*this, lift_slope, "lift_slope", out);
+  check_column(*this, moment_slope, "moment_slope", out);
+  return out;
+}
+
+AirfoilPoint lookup(const AirfoilTable& table, double mach, double cmu, double alpha_deg) {
+  // Cheap shape checks only; problems() is the full validation, run once when a table is read.
+  const std::size_t cells = cell_count(table);
+  if (cells == 0 || table.lift_slope.size() != cells || table.moment_slope.size() != cells) {
+    throw Error(
+        fmt::format("airfoil table '{}' is not usable: {}", table.name, joined_problems(table)));
+  }
+  AirfoilPoint out{0.0, 0.0, false};
+  GridPosition a;
+  if (table.alpha.size() == 1) {
+    if (!(std::abs(alpha_deg - table.alpha[0]) <= 1e-9)) {
+      throw Error(fmt::format(
+          "airfoil table '{}' holds data at alpha = {} deg only, asked for alpha = {} deg",
+          table.name, table.alpha[0], alpha_deg));
+    }
+  } else {
+    a = locate(table.alpha, alpha_deg, "alpha [deg]", table, out.clamped);
+  }
+  SlicePoint p;
+  p.mach = locate(table.mach, mach, "Mach", table, out.clamped);
+  p.cmu = locate(table.cmu, cmu, "C_mu", table, out.clamped);
+
+  // Linear in alpha between the two slices around alpha_deg (one slice for a single alpha).
+  const std::size_t a1 = std::min(a.i + 1, table.alpha.size() - 1);
+  for (const auto& [column, result] : {std::pair{&table.lift_slope, &out.lift_slope},
+                                       std::pair{&table.moment_slope, &out.moment_slope}}) {
+    const double low = interpolate(table, *column, a.i, p);
+    const double high = a.t > 0.0 ? interpolate(table, *column, a1, p) : low;
+    *result = (1.0 - a.t) * low + a.t * high;
+  }
+  return out;
+}
+
+AirfoilPoint Airfoil::at(double mach, double cmu, double alpha_deg) const {
+  if (table) return lookup(*table, mach, cmu, alpha_deg);
+  return AirfoilPoint{lift_slope, moment_slope, false};
+}
+
+double aero_center(const AirfoilPoint& p) {
+  if (p.lift_slope == 0.0) return std::numeric_limits<double>::quiet_NaN();
+  return 0.25 - p.moment_slope / p.lift_slope;  // moment_slope = lift_slope (1/4 - x_ac)
+}
+
+}  // namespace ccflutter::aero
