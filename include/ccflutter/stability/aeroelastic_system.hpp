@@ -1,0 +1,74 @@
+#pragma once
+// The aeroelastic system of a case at one airspeed (paper Eqs. 14-18, MODEL.md §4):
+//
+//   M z'' + K z = Q,   Q = F x + Ka z + Ca z',   x' = A x + G1 z + G2 z'
+//
+// in the retained modes z (q = Phi z), assembled strip by strip, and its first-order state
+// matrix of Eq. 18 with state [z, z', x].
+
+#include <memory>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "ccflutter/aero/strip.hpp"
+#include "ccflutter/stability/case_definition.hpp"
+#include "ccflutter/stability/model_builder.hpp"
+
+namespace ccflutter::stability {
+
+/// The retained modes seen by one strip: w, w', phi at its Gauss point (3 x n).
+struct ModalStrip {
+  int element;
+  double station;  ///< along the EA [ft or m]
+  double weight;   ///< quadrature weight [ft or m]
+  Eigen::MatrixXd shape;
+};
+
+/// What the aerodynamics did at one airspeed (recorded in the case).
+struct AirspeedNotes {
+  double mach = 0.0;             ///< normal Mach number of the strips
+  bool incompressible = false;   ///< low_mach: incompressible was applied
+  bool clamped = false;          ///< an airfoil lookup lay outside the table and was clamped
+  double cmu_min = 0.0, cmu_max = 0.0;  ///< blowing coefficient range over the strips
+  double lift_slope_min = 0.0, lift_slope_max = 0.0;  ///< [per rad]
+};
+
+/// Modal matrices of Eq. 16-17 at one airspeed (aero states stacked strip by strip).
+struct ModalSystem {
+  Eigen::MatrixXd M, C, K;    ///< n x n: M = I + apparent mass; C = -Ca (+ modal damping); K = K_s - Ka
+  Eigen::MatrixXd F;          ///< n x s: modal forces from the aero states
+  Eigen::MatrixXd A;          ///< s x s: aero state matrix
+  Eigen::MatrixXd G1, G2;     ///< s x n: state inputs from z and z'
+  AirspeedNotes notes;
+  int modes() const { return static_cast<int>(M.rows()); }
+  int states() const { return static_cast<int>(A.rows()); }
+};
+
+class AeroelasticModel {
+ public:
+  AeroelasticModel(CaseDefinition definition, std::shared_ptr<const StructuralCase> structure);
+
+  /// Eq. 16-17 at true airspeed `velocity`; `density_factor` scales the air density (used to
+  /// continue the roots from the in-vacuo modes). Throws Error where the aerodynamics is invalid.
+  ModalSystem modal_system(double velocity, double density_factor = 1.0) const;
+
+  /// The first-order state matrix of Eq. 18, state [z, z', x].
+  static Eigen::MatrixXd state_matrix(const ModalSystem& s);
+
+  const CaseDefinition& definition() const { return definition_; }
+  const StructuralCase& structure() const { return *structure_; }
+  const std::vector<ModalStrip>& strips() const { return strips_; }
+  int modes() const { return static_cast<int>(structure_->basis.modes.size()); }
+  int rigid_modes() const { return structure_->basis.rigid_modes; }
+  /// Natural frequencies of the retained modes [rad/s].
+  Eigen::VectorXd natural_frequencies() const;
+
+ private:
+  CaseDefinition definition_;
+  std::shared_ptr<const StructuralCase> structure_;
+  std::vector<ModalStrip> strips_;
+  Eigen::MatrixXd rigid_rows_;  ///< 2 x n: w0 and theta0 of each mode (aircraft)
+};
+
+}  // namespace ccflutter::stability

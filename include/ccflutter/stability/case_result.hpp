@@ -1,0 +1,61 @@
+#pragma once
+// The outcome of one case: the tracked root locus against airspeed, crossings and damping
+// figures of merit (DESIGN.md §3, §5). Plain data; the io layer writes it to HDF5.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "ccflutter/core/units.hpp"
+
+namespace ccflutter::stability {
+
+enum class CrossingKind { FlutterOnset, FlutterRecovery, DivergenceOnset, DivergenceRecovery };
+const char* to_string(CrossingKind k);
+/// Inverse of to_string; throws Error for an unknown name.
+CrossingKind crossing_kind_from_string(const std::string& s);
+
+/// A mode crossing the stability boundary: an oscillatory root through zeta = -zeta_s (flutter)
+/// or a real root through zero (divergence-type).
+struct Crossing {
+  std::string mode;           ///< tracked mode label
+  CrossingKind kind;
+  double velocity;            ///< refined to 1e-6 relative [ft/s or m/s]
+  double frequency;           ///< Im p at the crossing [rad/s] (0 for divergence)
+  double mach;                ///< freestream Mach number at the crossing
+  double damping_threshold;   ///< -zeta_s
+  bool at_sweep_start = false;  ///< unstable at the first airspeed: onset reported there
+};
+
+/// A mode's least damping over the sweep and the structural damping that would cure it.
+struct MinDamping {
+  std::string mode;
+  double damping;    ///< least damping ratio over the sweep (refined between grid points)
+  double velocity;   ///< where it occurs
+  /// max(0, -min zeta) over the airspeeds where the mode is an oscillatory root
+  double required_structural_damping;
+};
+
+enum class CaseStatus { Ok, Failed };
+const char* to_string(CaseStatus s);
+
+struct CaseResult {
+  CaseStatus status = CaseStatus::Ok;
+  std::string message;                  ///< why a case failed; empty when ok
+  UnitSystem units = UnitSystem::US;
+  std::vector<double> velocity;         ///< [nV] true airspeed [ft/s or m/s]
+  std::vector<double> mach;             ///< [nV] freestream Mach number
+  std::vector<std::string> mode_label;  ///< [nM] tracked modes (SP, 1B, 2B, 1T, ...)
+  std::vector<double> natural_frequency;  ///< [nM] in-vacuo [rad/s] (0 for SP)
+  Eigen::MatrixXcd eigenvalue;          ///< [nV, nM] tracked roots p = sigma + i w [rad/s]
+  Eigen::MatrixXd damping;              ///< [nV, nM] zeta = -sigma / |p|
+  Eigen::MatrixXd frequency;            ///< [nV, nM] w = Im p [rad/s]
+  Eigen::MatrixXd tracking_confidence;  ///< [nV, nM] 1 = unambiguous match
+  Eigen::MatrixXi tracking_flagged;     ///< [nV, nM] 1 where the minimum step was reached
+  std::vector<Crossing> crossings;
+  std::vector<MinDamping> min_damping;  ///< one per tracked mode
+  std::vector<std::string> notes;       ///< what the run did that a reader must know
+};
+
+}  // namespace ccflutter::stability

@@ -1,0 +1,147 @@
+#include "ccflutter/stability/aeroelastic_system.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "ccflutter/aero/tail.hpp"
+#include "ccflutter/core/error.hpp"
+
+namespace ccflutter::stability {
+
+using aero::AeroModel;
+using structure::Support;
+
+AeroelasticModel::AeroelasticModel(CaseDefinition definition,
+                                   std::shared_ptr<const StructuralCase> structure)
+    : definition_(std::move(definition)), structure_(std::move(structure)) {
+  const auto& phi = structure_->basis.shapes_full;
+  for (const auto& s : structure_->model.strips) {
+    Eigen::MatrixXd local(s.dofs.size(), phi.cols());
+    for (int i = 0; i < s.dofs.size(); ++i) local.row(i) = phi.row(s.dofs(i));
+    strips_.push_back({s.element, s.station, s.weight, s.shape * local});
+  }
+  if (structure_->model.support == Support::Aircraft)
+    rigid_rows_ = structure_->basis.shapes.topRows(2);  // free DOFs 0, 1 are w0, theta0
+}
+
+Eigen::VectorXd AeroelasticModel::natural_frequencies() const {
+  Eigen::VectorXd w(modes());
+  for (int i = 0; i < modes(); ++i) w(i) = structure_->basis.modes[i].frequency;
+  return w;
+}
+
+namespace {
+
+// Virtual work of [L, M_ea] on r = [w, w', phi]: L dw + M_ea dphi (paper Eq. 10, MODEL §2).
+Eigen::Matrix<double, 3, 2> work_selection() {
+  Eigen::Matrix<double, 3, 2> s = Eigen::Matrix<double, 3, 2>::Zero();
+  s(0, 0) = 1.0;
+  s(2, 1) = 1.0;
+  return s;
+}
+
+}  // namespace
+
+ModalSystem AeroelasticModel::modal_system(double velocity, double density_factor) const {
+  const CaseDefinition& c = definition_;
+  const int n = modes();
+  const bool section = c.support == Support::Section;
+  const double sweep = section ? 0.0 : c.wing.sweep;
+  const double rho = c.flight.density * density_factor;
+  const double vn = velocity * std::cos(sweep);
+  const double mach = vn / c.flight.speed_of_sound;
+  const aero::StripGeometry geometry{c.wing.chord, c.wing.elastic_axis, sweep};
+  const aero::SectionFlow flow{vn, mach, c.wing.chord, rho};
+
+  ModalSystem s;
+  s.notes.mach = mach;
+  AeroModel model = c.aero.model;
+  if (model == AeroModel::Leishman && mach < aero::kLeishmanMinMach) {
+    if (c.aero.low_mach == LowMachPolicy::Error)
+      throw Error(fmt::format(
+          "normal Mach {:.4f} at V = {} is below {}, the lower limit of the compressible "
+          "(Leishman) model; start the sweep at V >= {:.4g} or set aero.low_mach: incompressible",
+          mach, velocity, aero::kLeishmanMinMach,
+          aero::kLeishmanMinMach * c.flight.speed_of_sound / std::cos(sweep)));
+    model = AeroModel::Wagner;
+    s.notes.incompressible = true;
+  }
+
+  // Structure: mass-normalised modes, K = diag(w^2), optional modal structural damping.
+  const Eigen::VectorXd w = natural_frequencies();
+  s.M = Eigen::MatrixXd::Identity(n, n);
+  s.K = w.array().square().matrix().asDiagonal();
+  s.C = Eigen::MatrixXd::Zero(n, n);
+  if (c.damping_model == StructuralDampingModel::Modal)
+    s.C.diagonal() = 2.0 * c.structural_damping * w;
+
+  const Eigen::Matrix<double, 3, 2> sel = work_selection();
+  const int elements = section ? 1 : c.wing.elements;
+  std::vector<aero::StripAero> strip_models;
+  strip_models.reserve(strips_.size());
+  bool first = true;
+  for (const auto& st : strips_) {
+    const double cmu = section ? 0.0 : aero::blowing_cmu(c.blowing, mach, st.element, elements);
+    const aero::AirfoilPoint point = c.airfoil.at(mach, cmu, c.flight.alpha_deg);
+    aero::SectionAirfoil airfoil{point.lift_slope, point.moment_slope, point.lift_slope};
+    if (c.aero.pitch_rate_moment == PitchRateMoment::Unblown)
+      airfoil.pitch_rate_lift_slope = c.airfoil.at(mach, 0.0, c.flight.alpha_deg).lift_slope;
+    s.notes.clamped = s.notes.clamped || point.clamped;
+    s.notes.cmu_min = first ? cmu : std::min(s.notes.cmu_min, cmu);
+    s.notes.cmu_max = first ? cmu : std::max(s.notes.cmu_max, cmu);
+    s.notes.lift_slope_min = first ? point.lift_slope : std::min(s.notes.lift_slope_min, point.lift_slope);
+    s.notes.lift_slope_max = first ? point.lift_slope : std::max(s.notes.lift_slope_max, point.lift_slope);
+    first = false;
+    strip_models.push_back(aero::strip_aero(model, airfoil, flow, geometry, c.aero.coefficients));
+  }
+
+  int states = 0;
+  for (const auto& a : strip_models) states += static_cast<int>(a.A.rows());
+  s.F = Eigen::MatrixXd::Zero(n, states);
+  s.A = Eigen::MatrixXd::Zero(states, states);
+  s.G1 = Eigen::MatrixXd::Zero(states, n);
+  s.G2 = Eigen::MatrixXd::Zero(states, n);
+  int offset = 0;
+  for (std::size_t e = 0; e < strips_.size(); ++e) {
+    const auto& st = strips_[e];
+    const auto& a = strip_models[e];
+    const int k = static_cast<int>(a.A.rows());
+    const Eigen::MatrixXd work = st.weight * st.shape.transpose() * sel;  // n x 2
+    s.K.noalias() -= work * a.Dr * st.shape;   // aerodynamic stiffness Ka moves to the left
+    s.C.noalias() -= work * a.Dv * st.shape;   // aerodynamic damping Ca
+    s.M.noalias() -= work * a.Da * st.shape;   // apparent mass
+    if (k > 0) {
+      s.F.middleCols(offset, k) = work * a.C;
+      s.A.block(offset, offset, k, k) = a.A;
+      s.G1.middleRows(offset, k) = a.Br * st.shape;
+      s.G2.middleRows(offset, k) = a.Bv * st.shape;
+    }
+    offset += k;
+  }
+
+  if (c.tail && c.support == Support::Aircraft) {
+    const aero::TailLoads t = aero::tail_loads(*c.tail, velocity, rho);
+    s.K.noalias() -= rigid_rows_.transpose() * t.stiffness * rigid_rows_;
+    s.C.noalias() -= rigid_rows_.transpose() * t.damping * rigid_rows_;
+  }
+  return s;
+}
+
+Eigen::MatrixXd AeroelasticModel::state_matrix(const ModalSystem& s) {
+  const int n = s.modes(), m = s.states();
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * n + m, 2 * n + m);
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(s.M);
+  A.block(0, n, n, n).setIdentity();
+  A.block(n, 0, n, n) = -lu.solve(s.K);
+  A.block(n, n, n, n) = -lu.solve(s.C);
+  if (m > 0) {
+    A.block(n, 2 * n, n, m) = lu.solve(s.F);
+    A.block(2 * n, 0, m, n) = s.G1;
+    A.block(2 * n, n, m, n) = s.G2;
+    A.block(2 * n, 2 * n, m, m) = s.A;
+  }
+  return A;
+}
+
+}  // namespace ccflutter::stability

@@ -1,0 +1,26 @@
+#include "ccflutter/stability/case_result.hpp"
+
+#include "ccflutter/core/error.hpp"
+
+namespace ccflutter::stability {
+
+const char* to_string(CrossingKind k) {
+  switch (k) {
+    case CrossingKind::FlutterOnset: return "flutter_onset";
+    case CrossingKind::FlutterRecovery: return "flutter_recovery";
+    case CrossingKind::DivergenceOnset: return "divergence_onset";
+    case CrossingKind::DivergenceRecovery: return "divergence_recovery";
+  }
+  return "?";
+}
+
+CrossingKind crossing_kind_from_string(const std::string& s) {
+  for (auto k : {CrossingKind::FlutterOnset, CrossingKind::FlutterRecovery,
+                 CrossingKind::DivergenceOnset, CrossingKind::DivergenceRecovery})
+    if (s == to_string(k)) return k;
+  throw Error("unknown crossing kind '" + s + "'");
+}
+
+const char* to_string(CaseStatus s) { return s == CaseStatus::Ok ? "ok" : "failed"; }
+
+}  // namespace ccflutter::stability
