@@ -38,6 +38,7 @@ void print_table(const std::string& id, const structure::ModalBasis& basis) {
 
 }  // namespace
 
+namespace {
 Command add_modes(CLI::App& app) {
   auto* sub = app.add_subcommand("modes", "In-vacuo modes of each case: label, frequency, motion");
   auto file = std::make_shared<std::string>();
@@ -64,5 +65,9 @@ Command add_modes(CLI::App& app) {
             return kOk;
           }};
 }
+
+}  // namespace
+
+const bool registered = register_command(40, add_modes);
 
 }  // namespace ccflutter::cli

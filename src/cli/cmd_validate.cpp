@@ -5,6 +5,7 @@
 
 namespace ccflutter::cli {
 
+namespace {
 Command add_validate(CLI::App& app) {
   auto* sub = app.add_subcommand("validate", "Parse and check a config or study; list every problem");
   auto file = std::make_shared<std::string>();
@@ -19,5 +20,9 @@ Command add_validate(CLI::App& app) {
             return kOk;
           }};
 }
+
+}  // namespace
+
+const bool registered = register_command(10, add_validate);
 
 }  // namespace ccflutter::cli

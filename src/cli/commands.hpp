@@ -19,8 +19,12 @@ struct Command {
   std::function<int()> run;
 };
 
-Command add_validate(CLI::App& app);
-Command add_modes(CLI::App& app);
+/// Each cmd_*.cpp registers its subcommand at static initialisation (the files are compiled
+/// into the executable, not a library, so none is dropped): `order` sorts them in --help.
+using CommandFactory = Command (*)(CLI::App& app);
+bool register_command(int order, CommandFactory factory);
+/// The registered factories, sorted by order.
+std::vector<CommandFactory> registered_commands();
 
 /// Run `body`, mapping exceptions to exit codes and printing them to stderr.
 int guarded(const std::function<int()>& body);

@@ -1,4 +1,5 @@
 // ccflutter: aeroelastic stability (flutter) studies of aircraft with circulation-control wings.
+#include <algorithm>
 #include <iostream>
 
 #include "commands.hpp"
@@ -6,6 +7,26 @@
 #include "ccflutter/core/version.hpp"
 
 namespace ccflutter::cli {
+
+namespace {
+std::vector<std::pair<int, CommandFactory>>& registry() {
+  static std::vector<std::pair<int, CommandFactory>> r;
+  return r;
+}
+}  // namespace
+
+bool register_command(int order, CommandFactory factory) {
+  registry().emplace_back(order, factory);
+  return true;
+}
+
+std::vector<CommandFactory> registered_commands() {
+  auto r = registry();
+  std::stable_sort(r.begin(), r.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<CommandFactory> out;
+  for (const auto& [order, f] : r) out.push_back(f);
+  return out;
+}
 
 int guarded(const std::function<int()>& body) {
   try {
@@ -32,7 +53,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(ccflutter::software_version()) + " (" +
                                         ccflutter::git_commit() + ")");
   app.require_subcommand(1);
-  std::vector<Command> commands = {add_validate(app), add_modes(app)};
+  std::vector<Command> commands;
+  for (const auto factory : registered_commands()) commands.push_back(factory(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
