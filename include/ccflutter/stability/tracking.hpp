@@ -1,0 +1,75 @@
+#pragma once
+// Mode tracking along a continuation parameter (airspeed, or air density at the first airspeed
+// to start from the in-vacuo modes). At each step the tracked modes are matched to the new roots
+// by an optimal assignment on a cost combining eigenvector correlation (MAC of the modal parts)
+// and distance from the predicted eigenvalue; a match whose runner-up is nearly as good has a
+// low confidence, and the step is then halved locally.
+//
+// A complex pair that splits into two real roots keeps its label and reports the root with the
+// larger real part (the less stable one); its other real root is its "partner".
+
+#include <complex>
+#include <functional>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "ccflutter/stability/case_definition.hpp"
+#include "ccflutter/stability/roots.hpp"
+
+namespace ccflutter::stability {
+
+struct TrackedRoot {
+  std::complex<double> p;     ///< reported root [rad/s]
+  Eigen::VectorXcd z;         ///< its modal part (unit norm)
+  bool has_partner = false;   ///< a real pair from a split: the other real root below
+  std::complex<double> partner;
+  double residual = 0.0;      ///< eigen residual of the reported root
+};
+
+struct TrackState {
+  double t = 0.0;                   ///< continuation parameter value
+  std::vector<TrackedRoot> roots;   ///< one per tracked mode
+  std::vector<double> confidence;   ///< per mode, 1 = unambiguous
+  std::vector<int> flagged;         ///< per mode, 1 when the minimum step was reached ambiguous
+  AirspeedNotes notes;
+};
+
+/// Roots of the system at a parameter value.
+using RootEvaluator = std::function<RootSet(double t)>;
+
+class ModeTracker {
+ public:
+  /// `frequency_scale` [rad/s]: a typical structural frequency, the floor of distance scaling.
+  ModeTracker(TrackingOptions options, double frequency_scale);
+
+  /// Match a root set to the modes of `prev` (predicted by linear extrapolation through
+  /// `prev2` when given).
+  TrackState match(const RootSet& roots, double t, const TrackState& prev,
+                   const TrackState* prev2) const;
+
+  /// From `prev` to parameter `t`, halving the step locally while a match is ambiguous.
+  TrackState advance(const RootEvaluator& eval, const TrackState& prev, const TrackState* prev2,
+                     double t) const;
+
+  /// Initial state: elastic mode i expected at i * omega_i with modal part e_i (`expected`
+  /// holds omega_i and the mode's coordinate index); `near_zero_modes` more modes (the short
+  /// period) taken as the remaining roots closest to zero.
+  TrackState start(const RootSet& roots, double t, const std::vector<std::pair<double, int>>& expected,
+                   int near_zero_modes, int modal_dofs) const;
+
+ private:
+  double cost(const TrackedRoot& predicted, const Candidate& c) const;
+  TrackState assign(const RootSet& roots, double t, const std::vector<TrackedRoot>& predicted) const;
+
+  TrackingOptions options_;
+  double scale_floor_;
+};
+
+/// MAC of two complex vectors: |a^H b|^2 / (|a|^2 |b|^2).
+double mac(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b);
+
+/// Damping ratio zeta = -Re p / |p| (Eq. 19); 0 for p = 0.
+double damping_ratio(std::complex<double> p);
+
+}  // namespace ccflutter::stability

@@ -1,0 +1,165 @@
+#include "ccflutter/stability/tracking.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "ccflutter/core/error.hpp"
+#include "ccflutter/stability/assignment.hpp"
+
+namespace ccflutter::stability {
+
+double mac(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b) {
+  const double na = a.squaredNorm(), nb = b.squaredNorm();
+  if (na == 0 || nb == 0) return 0.0;
+  return std::norm(a.dot(b)) / (na * nb);
+}
+
+double damping_ratio(std::complex<double> p) {
+  const double r = std::abs(p);
+  return r == 0 ? 0.0 : -p.real() / r;
+}
+
+ModeTracker::ModeTracker(TrackingOptions options, double frequency_scale)
+    : options_(options), scale_floor_(1e-6 * std::max(frequency_scale, 1e-9)) {}
+
+double ModeTracker::cost(const TrackedRoot& predicted, const Candidate& c) const {
+  const double scale = std::max(std::abs(predicted.p), scale_floor_);
+  return (1.0 - mac(predicted.z, c.z)) + std::abs(c.p - predicted.p) / scale;
+}
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// A real root farther than this (in cost) is not the partner of a split pair.
+constexpr double kPartnerCost = 1.0;
+
+}  // namespace
+
+TrackState ModeTracker::assign(const RootSet& roots, double t,
+                               const std::vector<TrackedRoot>& predicted) const {
+  const int modes = static_cast<int>(predicted.size());
+  const int count = static_cast<int>(roots.candidates.size());
+  if (count < modes)
+    throw NumericalError("fewer roots than tracked modes; the state matrix lost structural roots");
+  Eigen::MatrixXd cost_matrix(modes, count);
+  for (int i = 0; i < modes; ++i)
+    for (int j = 0; j < count; ++j) cost_matrix(i, j) = cost(predicted[i], roots.candidates[j]);
+  const std::vector<int> chosen = solve_assignment(cost_matrix);
+
+  TrackState s;
+  s.t = t;
+  s.notes = roots.notes;
+  std::vector<char> taken(count, 0);
+  for (int j : chosen) taken[j] = 1;
+  for (int i = 0; i < modes; ++i) {
+    const Candidate& c = roots.candidates[chosen[i]];
+    TrackedRoot r{c.p, c.z, false, {}, c.residual};
+    int partner = -1;
+    if (c.is_real()) {
+      double best = kPartnerCost;
+      for (int j = 0; j < count; ++j)
+        if (!taken[j] && roots.candidates[j].is_real() && cost_matrix(i, j) < best) {
+          best = cost_matrix(i, j);
+          partner = j;
+        }
+    }
+    if (partner >= 0) {
+      taken[partner] = 1;
+      const Candidate& q = roots.candidates[partner];
+      r.has_partner = true;
+      if (q.p.real() > c.p.real()) {  // report the less stable branch
+        r = TrackedRoot{q.p, q.z, true, c.p, q.residual};
+      } else {
+        r.partner = q.p;
+      }
+    }
+    // Confidence: 1 - best / runner-up, the runner-up excluding the mode's own partner.
+    double runner_up = kInf;
+    for (int j = 0; j < count; ++j)
+      if (j != chosen[i] && j != partner) runner_up = std::min(runner_up, cost_matrix(i, j));
+    const double best = cost_matrix(i, chosen[i]);
+    s.confidence.push_back(runner_up == kInf || runner_up <= 0 ? 1.0
+                                                               : std::max(0.0, 1.0 - best / runner_up));
+    s.flagged.push_back(0);
+    s.roots.push_back(std::move(r));
+  }
+  return s;
+}
+
+TrackState ModeTracker::match(const RootSet& roots, double t, const TrackState& prev,
+                              const TrackState* prev2) const {
+  std::vector<TrackedRoot> predicted = prev.roots;
+  if (prev2 && prev.t != prev2->t) {
+    const double f = (t - prev.t) / (prev.t - prev2->t);
+    for (std::size_t i = 0; i < predicted.size(); ++i) {
+      std::complex<double> p = prev.roots[i].p + (prev.roots[i].p - prev2->roots[i].p) * f;
+      if (p.imag() < 0) p = {p.real(), 0.0};  // candidates live in the upper half plane
+      predicted[i].p = p;
+    }
+  }
+  return assign(roots, t, predicted);
+}
+
+TrackState ModeTracker::advance(const RootEvaluator& eval, const TrackState& prev,
+                                const TrackState* prev2, double t) const {
+  // Recursive bisection of [prev.t, t] while any match is ambiguous.
+  std::function<TrackState(const TrackState&, const TrackState*, double, int)> go =
+      [&](const TrackState& a, const TrackState* a_prev, double tb, int depth) -> TrackState {
+    TrackState b = match(eval(tb), tb, a, a_prev);
+    const double worst = *std::min_element(b.confidence.begin(), b.confidence.end());
+    if (worst >= options_.min_confidence) return b;
+    if (depth >= options_.max_halvings) {
+      for (std::size_t i = 0; i < b.confidence.size(); ++i)
+        b.flagged[i] = b.confidence[i] < options_.min_confidence ? 1 : 0;
+      return b;
+    }
+    const double tm = 0.5 * (a.t + tb);
+    const TrackState m = go(a, a_prev, tm, depth + 1);
+    return go(m, &a, tb, depth + 1);
+  };
+  return go(prev, prev2, t, 0);
+}
+
+TrackState ModeTracker::start(const RootSet& roots, double t,
+                              const std::vector<std::pair<double, int>>& expected,
+                              int near_zero_modes, int modal_dofs) const {
+  std::vector<TrackedRoot> predicted;
+  for (const auto& [omega, index] : expected) {
+    Eigen::VectorXcd e = Eigen::VectorXcd::Zero(modal_dofs);
+    e(index) = 1.0;
+    predicted.push_back({{0.0, omega}, e, false, {}, 0.0});
+  }
+  TrackState s = assign(roots, t, predicted);
+  if (near_zero_modes == 0) return s;
+
+  // The short period emerges from the double zero root of the free rigid body.
+  std::vector<int> free;
+  for (int j = 0; j < static_cast<int>(roots.candidates.size()); ++j) {
+    bool used = false;
+    for (const auto& r : s.roots) used = used || r.p == roots.candidates[j].p;
+    if (!used) free.push_back(j);
+  }
+  std::sort(free.begin(), free.end(), [&](int a, int b) {
+    return std::abs(roots.candidates[a].p) < std::abs(roots.candidates[b].p);
+  });
+  if (static_cast<int>(free.size()) < near_zero_modes)
+    throw NumericalError("no roots left for the rigid-body modes");
+  for (int k = 0; k < near_zero_modes; ++k) {
+    const Candidate& c = roots.candidates[free[k]];
+    TrackedRoot r{c.p, c.z, false, {}, c.residual};
+    if (c.is_real() && k + 1 < static_cast<int>(free.size()) &&
+        roots.candidates[free[k + 1]].is_real()) {
+      const Candidate& q = roots.candidates[free[k + 1]];
+      r.has_partner = true;
+      if (q.p.real() > c.p.real()) r = TrackedRoot{q.p, q.z, true, c.p, q.residual};
+      else r.partner = q.p;
+    }
+    s.roots.insert(s.roots.begin() + k, r);
+    s.confidence.insert(s.confidence.begin() + k, 1.0);
+    s.flagged.insert(s.flagged.begin() + k, 0);
+  }
+  return s;
+}
+
+}  // namespace ccflutter::stability
