@@ -84,7 +84,7 @@ if(CCFLUTTER_TESTS)
     if(layer_tests)
       add_executable(test_${layer} ${layer_tests})
       target_compile_options(test_${layer} PRIVATE -Wall -Wextra)
-      target_link_libraries(test_${layer} PRIVATE ccflutter_test_main yaml-cpp TBB::tbb
+      target_link_libraries(test_${layer} PRIVATE ccflutter_test_main yaml-cpp TBB::tbb nlohmann_json::nlohmann_json
                             ${HDF5_C_LIBRARIES})
       target_include_directories(test_${layer} SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
       add_dependencies(test_${layer} ccflutter)
