@@ -43,6 +43,77 @@ Eigen::Matrix<double, 3, 2> work_selection() {
 
 }  // namespace
 
+bool AeroelasticModel::shares_poles(const std::vector<aero::StripAero>& strips) {
+  for (const auto& a : strips) {
+    const Eigen::MatrixXd& a0 = strips.front().A;
+    if (a.A.rows() != a0.rows() || !a.A.isDiagonal(0.0) || a.A.diagonal() != a0.diagonal())
+      return false;
+  }
+  return true;
+}
+
+void AeroelasticModel::add_direct_terms(const ModalStrip& st, const aero::StripAero& a,
+                                        ModalSystem& s) {
+  const Eigen::MatrixXd work = st.weight * st.shape.transpose() * work_selection();  // n x 2
+  s.K.noalias() -= work * a.Dr * st.shape;  // aerodynamic stiffness Ka moves to the left
+  s.C.noalias() -= work * a.Dv * st.shape;  // aerodynamic damping Ca
+  s.M.noalias() -= work * a.Da * st.shape;  // apparent mass
+}
+
+void AeroelasticModel::stack_states(const std::vector<aero::StripAero>& strips,
+                                    ModalSystem& s) const {
+  const int n = modes();
+  int states = 0;
+  for (const auto& a : strips) states += static_cast<int>(a.A.rows());
+  s.F = Eigen::MatrixXd::Zero(n, states);
+  s.A = Eigen::MatrixXd::Zero(states, states);
+  s.G1 = Eigen::MatrixXd::Zero(states, n);
+  s.G2 = Eigen::MatrixXd::Zero(states, n);
+  int offset = 0;
+  for (std::size_t e = 0; e < strips_.size(); ++e) {
+    const auto& st = strips_[e];
+    const auto& a = strips[e];
+    add_direct_terms(st, a, s);
+    const int k = static_cast<int>(a.A.rows());
+    if (k > 0) {
+      s.F.middleCols(offset, k) = st.weight * st.shape.transpose() * work_selection() * a.C;
+      s.A.block(offset, offset, k, k) = a.A;
+      s.G1.middleRows(offset, k) = a.Br * st.shape;
+      s.G2.middleRows(offset, k) = a.Bv * st.shape;
+    }
+    offset += k;
+  }
+}
+
+// With every strip's state matrix the same diagonal diag(lambda_j), the modal force of pole j,
+// xi_j = sum_e F_e[:, j] x_ej, obeys xi_j' = lambda_j xi_j + R1_j z + R2_j z' with
+// R_j = sum_e F_e[:, j] G_e[j, :]: n states per pole carry the whole transfer function exactly
+// (the other strip states are hidden modes at lambda_j that no force sees).
+void AeroelasticModel::aggregate_states(const std::vector<aero::StripAero>& strips,
+                                        ModalSystem& s) const {
+  const int n = modes();
+  const int poles = static_cast<int>(strips.front().A.rows());
+  s.F = Eigen::MatrixXd::Zero(n, poles * n);
+  s.A = Eigen::MatrixXd::Zero(poles * n, poles * n);
+  s.G1 = Eigen::MatrixXd::Zero(poles * n, n);
+  s.G2 = Eigen::MatrixXd::Zero(poles * n, n);
+  for (int j = 0; j < poles; ++j) {
+    s.F.middleCols(j * n, n).setIdentity();
+    s.A.block(j * n, j * n, n, n).diagonal().setConstant(strips.front().A(j, j));
+  }
+  for (std::size_t e = 0; e < strips_.size(); ++e) {
+    const auto& st = strips_[e];
+    const auto& a = strips[e];
+    add_direct_terms(st, a, s);
+    const Eigen::MatrixXd force = st.weight * st.shape.transpose() * work_selection() * a.C;  // n x poles
+    const Eigen::MatrixXd g1 = a.Br * st.shape, g2 = a.Bv * st.shape;                      // poles x n
+    for (int j = 0; j < poles; ++j) {
+      s.G1.middleRows(j * n, n).noalias() += force.col(j) * g1.row(j);
+      s.G2.middleRows(j * n, n).noalias() += force.col(j) * g2.row(j);
+    }
+  }
+}
+
 ModalSystem AeroelasticModel::modal_system(double velocity, double density_factor) const {
   const CaseDefinition& c = definition_;
   const int n = modes();
@@ -76,7 +147,6 @@ ModalSystem AeroelasticModel::modal_system(double velocity, double density_facto
   if (c.damping_model == StructuralDampingModel::Modal)
     s.C.diagonal() = 2.0 * c.structural_damping * w;
 
-  const Eigen::Matrix<double, 3, 2> sel = work_selection();
   const int elements = section ? 1 : c.wing.elements;
   std::vector<aero::StripAero> strip_models;
   strip_models.reserve(strips_.size());
@@ -96,29 +166,10 @@ ModalSystem AeroelasticModel::modal_system(double velocity, double density_facto
     strip_models.push_back(aero::strip_aero(model, airfoil, flow, geometry, c.aero.coefficients));
   }
 
-  int states = 0;
-  for (const auto& a : strip_models) states += static_cast<int>(a.A.rows());
-  s.F = Eigen::MatrixXd::Zero(n, states);
-  s.A = Eigen::MatrixXd::Zero(states, states);
-  s.G1 = Eigen::MatrixXd::Zero(states, n);
-  s.G2 = Eigen::MatrixXd::Zero(states, n);
-  int offset = 0;
-  for (std::size_t e = 0; e < strips_.size(); ++e) {
-    const auto& st = strips_[e];
-    const auto& a = strip_models[e];
-    const int k = static_cast<int>(a.A.rows());
-    const Eigen::MatrixXd work = st.weight * st.shape.transpose() * sel;  // n x 2
-    s.K.noalias() -= work * a.Dr * st.shape;   // aerodynamic stiffness Ka moves to the left
-    s.C.noalias() -= work * a.Dv * st.shape;   // aerodynamic damping Ca
-    s.M.noalias() -= work * a.Da * st.shape;   // apparent mass
-    if (k > 0) {
-      s.F.middleCols(offset, k) = work * a.C;
-      s.A.block(offset, offset, k, k) = a.A;
-      s.G1.middleRows(offset, k) = a.Br * st.shape;
-      s.G2.middleRows(offset, k) = a.Bv * st.shape;
-    }
-    offset += k;
-  }
+  const bool shared = shares_poles(strip_models);
+  if (c.solver == SolverKind::Reduced && !shared) s.notes.full_fallback = true;
+  if (c.solver == SolverKind::Reduced && shared) aggregate_states(strip_models, s);
+  else stack_states(strip_models, s);
 
   if (c.tail && c.support == Support::Aircraft) {
     const aero::TailLoads t = aero::tail_loads(*c.tail, velocity, rho);

@@ -110,7 +110,7 @@ std::vector<std::string> allowed_keys(const std::string& path) {
       {"tail", {"area", "arm", "lift_slope"}},
       {"aero", {"model", "pitch_rate_moment", "low_mach", "A1", "b1", "A2", "b2", "A3", "b3",
                 "A4", "b4", "A5", "b5", "kappa"}},
-      {"analysis", {"elastic_modes", "structural_damping_model", "tracking"}},
+      {"analysis", {"elastic_modes", "structural_damping_model", "solver", "tracking"}},
       {"analysis.tracking", {"min_confidence", "max_halvings"}},
       {"section", {"semichord", "elastic_axis", "cg_offset", "r2", "mass_ratio",
                    "mass_per_length", "omega_h", "omega_theta", "airfoil", "structural_damping"}},
@@ -535,6 +535,8 @@ void read_analysis(MapReader& r, stability::CaseDefinition& c, Diagnostics& d) {
   const std::string m = r.choice("structural_damping_model", std::string("threshold"), {"threshold", "modal"});
   c.damping_model = m == "modal" ? stability::StructuralDampingModel::Modal
                                  : stability::StructuralDampingModel::Threshold;
+  const std::string solver = r.choice("solver", std::string("reduced"), {"reduced", "full"});
+  c.solver = solver == "full" ? stability::SolverKind::Full : stability::SolverKind::Reduced;
   MapReader t(r.take("tracking"), r.path() + ".tracking", "analysis.tracking", d, r.location());
   if (t.present()) {
     c.tracking.min_confidence =

@@ -32,6 +32,7 @@ struct AirspeedNotes {
   bool clamped = false;          ///< an airfoil lookup lay outside the table and was clamped
   double cmu_min = 0.0, cmu_max = 0.0;  ///< blowing coefficient range over the strips
   double lift_slope_min = 0.0, lift_slope_max = 0.0;  ///< [per rad]
+  bool full_fallback = false;    ///< reduced solver asked for, strips do not share poles
 };
 
 /// Modal matrices of Eq. 16-17 at one airspeed (aero states stacked strip by strip).
@@ -65,6 +66,11 @@ class AeroelasticModel {
   Eigen::VectorXd natural_frequencies() const;
 
  private:
+  static bool shares_poles(const std::vector<aero::StripAero>& strips);
+  static void add_direct_terms(const ModalStrip& st, const aero::StripAero& a, ModalSystem& s);
+  void stack_states(const std::vector<aero::StripAero>& strips, ModalSystem& s) const;
+  void aggregate_states(const std::vector<aero::StripAero>& strips, ModalSystem& s) const;
+
   CaseDefinition definition_;
   std::shared_ptr<const StructuralCase> structure_;
   std::vector<ModalStrip> strips_;

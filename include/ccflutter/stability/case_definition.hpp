@@ -41,6 +41,15 @@ struct AeroOptions {
   aero::IndicialCoefficients coefficients;
 };
 
+/// How the aerodynamic states enter the state matrix (MODEL.md §4; performance issue).
+enum class SolverKind {
+  /// Strips that share their aerodynamic poles (uniform chord and normal Mach) aggregate exactly
+  /// into one set of states per pole and retained mode: 2n + poles*n states, independent of the
+  /// mesh. Falls back to Full when the strips do not share poles (recorded in the case).
+  Reduced,
+  Full,  ///< every strip keeps its own states: 2n + 8 N_elements (Eq. 18 as printed)
+};
+
 /// Mode-tracking controls (stability/tracking.hpp).
 struct TrackingOptions {
   double min_confidence = 0.3;  ///< below this a step is halved locally
@@ -61,6 +70,7 @@ struct CaseDefinition {
   AeroOptions aero;
   int elastic_modes = 3;
   StructuralDampingModel damping_model = StructuralDampingModel::Threshold;
+  SolverKind solver = SolverKind::Reduced;
   TrackingOptions tracking;
 };
 
