@@ -18,15 +18,62 @@ using Eigen::MatrixXcd;
 using Eigen::MatrixXd;
 using Eigen::VectorXcd;
 
-Candidate make_candidate(const MatrixXd& A, std::complex<double> p, VectorXcd v, int modes,
-                         double norm_a) {
+using Complex = std::complex<double>;
+
+/// T(p) = p^2 M + p C + K - F (pI - A)^-1 (G1 + p G2) and dT/dp, for a diagonal aero A.
+void rational_matrix(const ModalSystem& s, Complex p, MatrixXcd& T, MatrixXcd& dT) {
+  const Eigen::VectorXcd d = (p - s.A.diagonal().array().cast<Complex>()).inverse().matrix();
+  const MatrixXcd G = s.G1.cast<Complex>() + p * s.G2.cast<Complex>();
+  const MatrixXcd FD = s.F.cast<Complex>() * d.asDiagonal();
+  T = p * p * s.M.cast<Complex>() + p * s.C.cast<Complex>() + s.K.cast<Complex>() - FD * G;
+  dT = 2.0 * p * s.M.cast<Complex>() + s.C.cast<Complex>() +
+       FD * d.asDiagonal() * G - FD * s.G2.cast<Complex>();
+}
+
+/// Newton on T(p) z = 0 with the normalisation z0^H z = 1 (Ruhe's nonlinear eigenvalue Newton):
+/// makes a root accurate to rounding in the n x n rational form, independent of the size of the
+/// state matrix it came from. Keeps the eigensolver's value when Newton does not settle quickly
+/// onto a nearby root (a root that is ill-conditioned there, e.g. at a pair split).
+void polish(const ModalSystem& s, Candidate& c) {
+  const int n = s.modes();
+  if (!s.A.isDiagonal(0.0)) return;
+  Complex p = c.p;
+  VectorXcd z = c.z;
+  const VectorXcd z0 = c.z;
+  MatrixXcd T(n, n), dT(n, n), J(n + 1, n + 1);
+  for (int it = 0; it < 6; ++it) {
+    rational_matrix(s, p, T, dT);
+    J.topLeftCorner(n, n) = T;
+    J.topRightCorner(n, 1) = dT * z;
+    J.bottomLeftCorner(1, n) = z0.adjoint();
+    J(n, n) = 0.0;
+    VectorXcd rhs(n + 1);
+    rhs.head(n) = -T * z;
+    rhs(n) = 1.0 - z0.dot(z);
+    const VectorXcd step = J.fullPivLu().solve(rhs);
+    z += step.head(n);
+    Complex dp = step(n);
+    if (c.is_real()) dp = dp.real();
+    p += dp;
+    if (!std::isfinite(std::abs(p)) || std::abs(p - c.p) > 1e-6 * std::max(1.0, std::abs(c.p)))
+      return;
+    if (std::abs(dp) <= 1e-15 * std::max(1.0, std::abs(p))) break;
+  }
+  c.p = c.is_real() ? Complex(p.real(), 0.0) : p;
+  if (c.p.imag() < 0) c.p = std::conj(c.p);
+  c.z = z / z.norm();
+}
+
+Candidate make_candidate(const MatrixXd& A, Complex p, VectorXcd v, int modes, double norm_a,
+                         const ModalSystem& system) {
   v.normalize();
   Candidate c;
   c.p = p;
-  c.residual = (A.cast<std::complex<double>>() * v - p * v).norm() / norm_a;
+  c.residual = (A.cast<Complex>() * v - p * v).norm() / norm_a;
   c.z = v.head(modes);
   const double zn = c.z.norm();
   if (zn > 0) c.z /= zn;
+  if (zn > 0) polish(system, c);
   return c;
 }
 
@@ -46,7 +93,7 @@ RootSet solve_roots(const ModalSystem& system, double velocity,
     for (int k = 0; k < dim; ++k) {
       const std::complex<double> p = es.eigenvalues()(k);
       if (p.imag() < 0) continue;
-      out.candidates.push_back(make_candidate(A, p, es.eigenvectors().col(k), n, norm_a));
+      out.candidates.push_back(make_candidate(A, p, es.eigenvectors().col(k), n, norm_a, system));
     }
     return out;
   }
@@ -72,7 +119,8 @@ RootSet solve_roots(const ModalSystem& system, double velocity,
     VectorXcd full(dim);
     full.head(2) = shifted.fullPivLu().solve(A12.cast<std::complex<double>>() * y);
     full.tail(dim - 2) = y;
-    out.candidates.push_back(make_candidate(A, p, Q.cast<std::complex<double>>() * full, n, norm_a));
+    out.candidates.push_back(
+        make_candidate(A, p, Q.cast<std::complex<double>>() * full, n, norm_a, system));
   }
   return out;
 }
