@@ -56,7 +56,7 @@ target_compile_options(ccflutter_core PRIVATE -Wall -Wextra)
 target_include_directories(ccflutter_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(ccflutter_core SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(ccflutter_core
-  PUBLIC Eigen3::Eigen fmt::fmt
+  PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp TBB::tbb ${HDF5_C_LIBRARIES} SuiteSparse::cholmod OpenSSL::Crypto)
 target_compile_definitions(ccflutter_core PRIVATE ${HDF5_DEFINITIONS})
 if(CCFLUTTER_MPI)

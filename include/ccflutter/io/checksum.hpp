@@ -1,0 +1,18 @@
+#pragma once
+// SHA-256 (OpenSSL EVP) of bytes and of a case's content, for corruption checks of cache entries.
+
+#include <string>
+#include <string_view>
+
+#include "ccflutter/io/result_file.hpp"
+
+namespace ccflutter::io {
+
+/// Lower-case hex SHA-256 of `bytes` (64 characters).
+std::string sha256_hex(std::string_view bytes);
+
+/// SHA-256 of every field of `c` in a canonical little-endian serialisation (doubles by their
+/// bits), independent of how the case is stored.
+std::string case_checksum(const ResultCase& c);
+
+}  // namespace ccflutter::io

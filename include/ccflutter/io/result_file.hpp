@@ -1,0 +1,86 @@
+#pragma once
+// The result file of a study (DESIGN.md §5) and the one-case entries of the run cache.
+//
+// Layout of a result file (schema "ccflutter", schema_version "1.0"):
+//   /            attrs schema, schema_version, software_version, git_commit, created_utc,
+//                command_line, n_cases, n_failed, complete (0/1); extensions: study_name,
+//                study_cases (cases of the whole study; a shard holds some of them)
+//   /provenance/study_yaml           the study file, verbatim
+//   /study/case_id[n], case_key[n], status[n]; one dataset per swept key named by the dotted
+//                key: double if every value is a plain number (attr yaml_text keeps the texts),
+//                else strings; attr swept_keys lists them in order
+//   /cases/<id>/ attrs id, index, key, status ("ok"/"failed"), message, units ("US"/"SI");
+//                config_yaml, velocity (dimension scale of the [nV, ...] datasets), mach,
+//                eigenvalue {r, i}, damping, frequency, mode_label, natural_frequency,
+//                tracking_confidence, tracking_flagged (int8), crossings and min_damping
+//                (compound tables), notes
+// Every dataset has a "units" attribute ("1" dimensionless, "" text, "config" for swept keys:
+// the units of that config key, DESIGN §4). Cases are stored in index order; a failed case
+// keeps its group with whatever arrays it has (zero-length datasets otherwise).
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ccflutter/core/error.hpp"
+#include "ccflutter/stability/case_result.hpp"
+
+namespace ccflutter::io {
+
+inline constexpr const char* kResultSchema = "ccflutter";
+inline constexpr const char* kCaseEntrySchema = "ccflutter-case";
+/// Written by this build; any 1.x is read (minor versions only add).
+inline constexpr const char* kSchemaVersion = "1.0";
+
+/// One case of a study and its outcome.
+struct ResultCase {
+  int index = 0;              ///< position in the study's expansion order, 0-based
+  std::string id;             ///< case id (the group name under /cases; '/' and '%' escaped)
+  std::string key;            ///< case key: hash of the resolved config and numerics version
+  std::string resolved_yaml;  ///< the resolved config of this case
+  /// Swept key -> value as YAML text ("45", "base"); one per ResultFile::swept_keys, in its order.
+  std::vector<std::pair<std::string, std::string>> parameters;
+  stability::CaseResult result;
+};
+
+/// The whole output of one study run (or of one shard of it).
+struct ResultFile {
+  std::string study_name, study_yaml, command_line;
+  std::string created_utc;       ///< ISO 8601, "2026-01-31T12:00:00Z"; "" = now, on writing
+  std::string software_version;  ///< "" = this build's, on writing
+  std::string git_commit;        ///< "" = this build's, on writing
+  bool complete = true;          ///< every case of the study (or shard) is present
+  std::vector<std::string> swept_keys;
+  std::vector<ResultCase> cases;  ///< in index order
+  int study_cases = 0;            ///< cases in the whole study (a shard has fewer); 0 = unknown
+};
+
+/// Any problem reading an input file as a ccflutter result or case entry: missing, not HDF5,
+/// another schema, unsupported schema_version, truncated, corrupted. The CLI exits 2 on it.
+class ResultFileError : public IoError {
+ public:
+  using IoError::IoError;
+};
+
+/// Write atomically: to "<path>.tmp.<pid>" in the same folder, fsync, rename. Cases are
+/// stored in index order. Error if ids or indices repeat, or a case's parameter keys are not
+/// the swept keys (read back in swept_keys order); IoError if the file system fails (the temporary
+/// is removed).
+void write_result_file(const std::string& path, const ResultFile& file);
+/// Read a result file; every field as written (doubles bit for bit). ResultFileError.
+ResultFile read_result_file(const std::string& path);
+
+/// One case in its own small file (the run cache), atomically, with a SHA-256 checksum of its
+/// content (attribute "checksum" = "sha256:<hex>").
+void write_case_entry(const std::string& path, const ResultCase& c);
+/// Read a case entry; ResultFileError if truncated, corrupted, foreign or the checksum differs.
+ResultCase read_case_entry(const std::string& path);
+
+/// The current UTC time as "YYYY-MM-DDThh:mm:ssZ".
+std::string utc_now();
+/// The number a YAML scalar text denotes when it is a plain decimal number ("45", "-1.5e+3",
+/// ".5"); nullopt otherwise ("base", "true", ".inf", "0x10").
+std::optional<double> plain_number(const std::string& yaml_text);
+
+}  // namespace ccflutter::io

@@ -1,0 +1,127 @@
+#include "ccflutter/io/checksum.hpp"
+
+#include <openssl/evp.h>
+
+#include <cstdint>
+#include <cstring>
+#include <memory>
+
+#include <fmt/format.h>
+
+namespace ccflutter::io {
+
+namespace {
+
+// Incremental SHA-256 over a canonical serialisation: sizes and values little-endian.
+class Digest {
+ public:
+  Digest() : ctx_(EVP_MD_CTX_new(), EVP_MD_CTX_free) {
+    if (!ctx_ || EVP_DigestInit_ex(ctx_.get(), EVP_sha256(), nullptr) != 1)
+      throw Error("OpenSSL: cannot initialise SHA-256");
+  }
+  void bytes(const void* data, std::size_t n) {
+    if (n > 0 && EVP_DigestUpdate(ctx_.get(), data, n) != 1)
+      throw Error("OpenSSL: SHA-256 update failed");
+  }
+  void u64(std::uint64_t v) {
+    unsigned char b[8];
+    for (int k = 0; k < 8; ++k) b[k] = static_cast<unsigned char>(v >> (8 * k));
+    bytes(b, 8);
+  }
+  void i64(long long v) { u64(static_cast<std::uint64_t>(v)); }
+  void real(double v) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    u64(bits);
+  }
+  void text(std::string_view s) {
+    u64(s.size());
+    bytes(s.data(), s.size());
+  }
+  void texts(const std::vector<std::string>& v) {
+    u64(v.size());
+    for (const auto& s : v) text(s);
+  }
+  void reals(const std::vector<double>& v) {
+    u64(v.size());
+    for (double x : v) real(x);
+  }
+  template <class Matrix, class F>
+  void matrix(const Matrix& m, F&& element) {
+    u64(static_cast<std::uint64_t>(m.rows()));
+    u64(static_cast<std::uint64_t>(m.cols()));
+    for (Eigen::Index i = 0; i < m.rows(); ++i)
+      for (Eigen::Index j = 0; j < m.cols(); ++j) element(m(i, j));
+  }
+  std::string hex() {
+    unsigned char out[EVP_MAX_MD_SIZE];
+    unsigned int n = 0;
+    if (EVP_DigestFinal_ex(ctx_.get(), out, &n) != 1) throw Error("OpenSSL: SHA-256 final failed");
+    std::string h;
+    for (unsigned int k = 0; k < n; ++k) h += fmt::format("{:02x}", out[k]);
+    return h;
+  }
+
+ private:
+  std::unique_ptr<EVP_MD_CTX, void (*)(EVP_MD_CTX*)> ctx_;
+};
+
+void add_tables(Digest& d, const stability::CaseResult& r) {
+  d.u64(r.crossings.size());
+  for (const auto& c : r.crossings) {
+    d.text(c.mode);
+    d.text(stability::to_string(c.kind));
+    for (double x : {c.velocity, c.frequency, c.mach, c.damping_threshold}) d.real(x);
+    d.u64(c.at_sweep_start ? 1 : 0);
+  }
+  d.u64(r.min_damping.size());
+  for (const auto& m : r.min_damping) {
+    d.text(m.mode);
+    for (double x : {m.damping, m.velocity, m.required_structural_damping}) d.real(x);
+  }
+}
+
+void add_result(Digest& d, const stability::CaseResult& r) {
+  d.text(stability::to_string(r.status));
+  d.text(r.message);
+  d.text(to_string(r.units));
+  d.reals(r.velocity);
+  d.reals(r.mach);
+  d.texts(r.mode_label);
+  d.reals(r.natural_frequency);
+  d.matrix(r.eigenvalue,
+           [&](const std::complex<double>& p) { d.real(p.real()), d.real(p.imag()); });
+  auto real = [&](double x) { d.real(x); };
+  d.matrix(r.damping, real);
+  d.matrix(r.frequency, real);
+  d.matrix(r.tracking_confidence, real);
+  d.matrix(r.tracking_flagged, [&](int x) { d.i64(x); });
+  add_tables(d, r);
+  d.texts(r.notes);
+}
+
+}  // namespace
+
+std::string sha256_hex(std::string_view bytes) {
+  Digest d;
+  d.bytes(bytes.data(), bytes.size());
+  return d.hex();
+}
+
+std::string case_checksum(const ResultCase& c) {
+  Digest d;
+  d.text("ccflutter-case-v1");  // the serialisation's own version
+  d.i64(c.index);
+  d.text(c.id);
+  d.text(c.key);
+  d.text(c.resolved_yaml);
+  d.u64(c.parameters.size());
+  for (const auto& [k, v] : c.parameters) {
+    d.text(k);
+    d.text(v);
+  }
+  add_result(d, c.result);
+  return d.hex();
+}
+
+}  // namespace ccflutter::io

@@ -1,0 +1,830 @@
+#include "ccflutter/io/hdf5.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+#include <functional>
+#include <numeric>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "ccflutter/core/error.hpp"
+
+namespace ccflutter::io::h5 {
+
+namespace {
+
+// HDF5's error stack is per thread in the thread-safe build, and so is its automatic printing.
+void silence_hdf5() {
+  thread_local bool silenced = false;
+  if (!silenced) {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    silenced = true;
+  }
+}
+
+herr_t collect_error(unsigned, const H5E_error2_t* err, void* data) {
+  auto* messages = static_cast<std::vector<std::string>*>(data);
+  if (err->desc && *err->desc) messages->emplace_back(err->desc);
+  return 0;
+}
+
+// The innermost (most specific) and outermost messages of HDF5's error stack, then clear it.
+std::string hdf5_message() {
+  std::vector<std::string> messages;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, collect_error, &messages);
+  H5Eclear2(H5E_DEFAULT);
+  if (messages.empty()) return "";
+  if (messages.size() == 1 || messages.front() == messages.back()) return ": " + messages.front();
+  return ": " + messages.back() + " (" + messages.front() + ")";
+}
+
+[[noreturn]] void fail_file(const std::string& file, const std::string& what) {
+  throw IoError(fmt::format("{}: {}{}", file, what, hdf5_message()));
+}
+
+Handle make_plist(hid_t cls) {
+  Handle p(H5Pcreate(cls));
+  if (!p) throw IoError("HDF5: cannot create a property list" + hdf5_message());
+  return p;
+}
+
+// Object creation without modification times: identical content gives identical bytes.
+Handle untimed_plist(hid_t cls) {
+  Handle p = make_plist(cls);
+  if (H5Pset_obj_track_times(p.get(), 0) < 0)
+    throw IoError("HDF5: cannot switch off object times" + hdf5_message());
+  return p;
+}
+
+Handle utf8_link_plist() {
+  Handle p = make_plist(H5P_LINK_CREATE);
+  H5Pset_char_encoding(p.get(), H5T_CSET_UTF8);
+  return p;
+}
+
+Handle simple_space(const std::vector<hsize_t>& shape) {
+  if (shape.empty()) return Handle(H5Screate(H5S_SCALAR));
+  return Handle(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr));
+}
+
+// A UTF-8 string type: variable length, or fixed of `size` bytes (>= 1) padded with NULs.
+Handle string_type(StringStorage storage, std::size_t size) {
+  Handle t(H5Tcopy(H5T_C_S1));
+  H5Tset_size(t.get(),
+              storage == StringStorage::Variable ? H5T_VARIABLE : std::max<std::size_t>(size, 1));
+  H5Tset_cset(t.get(), H5T_CSET_UTF8);
+  if (storage == StringStorage::Fixed) H5Tset_strpad(t.get(), H5T_STR_NULLPAD);
+  return t;
+}
+
+std::size_t longest(const std::vector<std::string>& values) {
+  std::size_t n = 0;
+  for (const auto& v : values) n = std::max(n, v.size());
+  return n;
+}
+
+// Fixed-length text buffer: each value NUL-padded to `size` bytes.
+std::vector<char> pack_fixed(const std::vector<std::string>& values, std::size_t size) {
+  std::vector<char> buffer(values.size() * size, '\0');
+  for (std::size_t i = 0; i < values.size(); ++i)
+    std::memcpy(buffer.data() + i * size, values[i].data(), values[i].size());
+  return buffer;
+}
+
+std::vector<const char*> pointers(const std::vector<std::string>& values) {
+  std::vector<const char*> p;
+  for (const auto& v : values) p.push_back(v.c_str());
+  return p;
+}
+
+using Reader = std::function<herr_t(hid_t mem_type, void* buffer)>;
+
+// Read n strings of a string `file_type` (fixed or variable length) through `read`.
+std::vector<std::string> read_text(hid_t file_type, std::size_t n, const Reader& read,
+                                   const std::function<void(const std::string&)>& fail) {
+  if (H5Tget_class(file_type) != H5T_STRING) fail("not a string");
+  const H5T_cset_t cset = H5Tget_cset(file_type);
+  std::vector<std::string> out;
+  out.reserve(n);
+  if (H5Tis_variable_str(file_type) > 0) {
+    Handle mem = string_type(StringStorage::Variable, 0);
+    H5Tset_cset(mem.get(), cset);
+    std::vector<char*> p(n, nullptr);
+    if (n > 0 && read(mem.get(), p.data()) < 0) fail("cannot read strings");
+    for (char* s : p) {
+      out.emplace_back(s ? s : "");
+      H5free_memory(s);
+    }
+    return out;
+  }
+  const std::size_t size = H5Tget_size(file_type);
+  Handle mem = string_type(StringStorage::Fixed, size);
+  H5Tset_cset(mem.get(), cset);
+  std::vector<char> buffer(n * size);
+  if (n > 0 && read(mem.get(), buffer.data()) < 0) fail("cannot read strings");
+  for (std::size_t i = 0; i < n; ++i) {
+    const char* s = buffer.data() + i * size;
+    out.emplace_back(s, strnlen(s, size));
+  }
+  return out;
+}
+
+Handle complex_type(hid_t member) {
+  Handle t(H5Tcreate(H5T_COMPOUND, 2 * sizeof(double)));
+  H5Tinsert(t.get(), "r", 0, member);
+  H5Tinsert(t.get(), "i", sizeof(double), member);
+  return t;
+}
+
+std::size_t product(const std::vector<hsize_t>& shape) {
+  return std::accumulate(shape.begin(), shape.end(), std::size_t{1},
+                         [](std::size_t a, hsize_t b) { return a * static_cast<std::size_t>(b); });
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------- Handle
+
+Handle::Handle(Handle&& other) noexcept : id_(std::exchange(other.id_, H5I_INVALID_HID)) {}
+
+Handle& Handle::operator=(Handle&& other) noexcept {
+  if (this != &other) {
+    reset();
+    id_ = std::exchange(other.id_, H5I_INVALID_HID);
+  }
+  return *this;
+}
+
+hid_t Handle::release() noexcept { return std::exchange(id_, H5I_INVALID_HID); }
+
+void Handle::reset() noexcept {
+  if (id_ < 0) return;
+  switch (H5Iget_type(id_)) {
+    case H5I_FILE:
+      H5Fclose(id_);
+      break;
+    case H5I_GROUP:
+      H5Gclose(id_);
+      break;
+    case H5I_DATATYPE:
+      H5Tclose(id_);
+      break;
+    case H5I_DATASPACE:
+      H5Sclose(id_);
+      break;
+    case H5I_DATASET:
+      H5Dclose(id_);
+      break;
+    case H5I_ATTR:
+      H5Aclose(id_);
+      break;
+    case H5I_GENPROP_LST:
+      H5Pclose(id_);
+      break;
+    default:
+      break;  // already closed (a file closed with H5F_CLOSE_STRONG takes its objects)
+  }
+  id_ = H5I_INVALID_HID;
+}
+
+// ---------------------------------------------------------------------------------- Column
+
+Column Column::of_strings(std::string name, std::vector<std::string> values) {
+  Column c;
+  c.name = std::move(name);
+  c.kind = Kind::String;
+  c.strings = std::move(values);
+  return c;
+}
+
+Column Column::of_doubles(std::string name, std::vector<double> values) {
+  Column c;
+  c.name = std::move(name);
+  c.kind = Kind::Double;
+  c.doubles = std::move(values);
+  return c;
+}
+
+Column Column::of_int8s(std::string name, std::vector<std::int8_t> values) {
+  Column c;
+  c.name = std::move(name);
+  c.kind = Kind::Int8;
+  c.int8s = std::move(values);
+  return c;
+}
+
+std::size_t Column::size() const {
+  switch (kind) {
+    case Kind::String:
+      return strings.size();
+    case Kind::Double:
+      return doubles.size();
+    case Kind::Int8:
+      return int8s.size();
+  }
+  return 0;
+}
+
+// ---------------------------------------------------------------------------------- Object
+
+Object::Object(Handle handle, std::string file, std::string path)
+    : handle_(std::move(handle)), file_(std::move(file)), path_(std::move(path)) {}
+
+std::string Object::child_path(const std::string& name) const {
+  return path_ == "/" ? "/" + name : path_ + "/" + name;
+}
+
+std::string Object::where() const { return fmt::format("file '{}', object '{}'", file_, path_); }
+
+void Object::fail(const std::string& what) const {
+  throw IoError(fmt::format("{}: {}: {}{}", file_, path_, what, hdf5_message()));
+}
+
+namespace {
+void write_scalar_attribute(const Object& o, const std::string& name, hid_t file_type,
+                            hid_t mem_type, const void* value) {
+  if (H5Aexists(o.id(), name.c_str()) > 0 && H5Adelete(o.id(), name.c_str()) < 0)
+    o.fail("cannot replace attribute '" + name + "'");
+  Handle space(H5Screate(H5S_SCALAR));
+  Handle attr(H5Acreate2(o.id(), name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT));
+  if (!attr || H5Awrite(attr.get(), mem_type, value) < 0)
+    o.fail("cannot write attribute '" + name + "'");
+}
+
+Handle open_attribute(const Object& o, const std::string& name) {
+  if (H5Aexists(o.id(), name.c_str()) <= 0) o.fail("missing attribute '" + name + "'");
+  Handle attr(H5Aopen(o.id(), name.c_str(), H5P_DEFAULT));
+  if (!attr) o.fail("cannot open attribute '" + name + "'");
+  return attr;
+}
+
+// Scalar attributes only: a one-element array is accepted too.
+void require_single(const Object& o, hid_t attr, const std::string& name) {
+  Handle space(H5Aget_space(attr));
+  if (H5Sget_simple_extent_npoints(space.get()) != 1)
+    o.fail("attribute '" + name + "' is not a single value");
+}
+
+template <class T>
+T read_numeric_attribute(const Object& o, const std::string& name, hid_t mem_type) {
+  Handle attr = open_attribute(o, name);
+  require_single(o, attr.get(), name);
+  Handle type(H5Aget_type(attr.get()));
+  const H5T_class_t cls = H5Tget_class(type.get());
+  if (cls != H5T_INTEGER && cls != H5T_FLOAT) o.fail("attribute '" + name + "' is not a number");
+  T value{};
+  if (H5Aread(attr.get(), mem_type, &value) < 0) o.fail("cannot read attribute '" + name + "'");
+  return value;
+}
+}  // namespace
+
+void Object::write_attribute(const std::string& name, const std::string& value) const {
+  // Variable length: h5py and h5dump show these as plain strings.
+  Handle type = string_type(StringStorage::Variable, 0);
+  const char* p = value.c_str();
+  write_scalar_attribute(*this, name, type.get(), type.get(), &p);
+}
+
+void Object::write_attribute(const std::string& name, const char* value) const {
+  write_attribute(name, std::string(value));
+}
+
+void Object::write_attribute(const std::string& name, long long value) const {
+  write_scalar_attribute(*this, name, H5T_STD_I64LE, H5T_NATIVE_LLONG, &value);
+}
+
+void Object::write_attribute(const std::string& name, int value) const {
+  write_scalar_attribute(*this, name, H5T_STD_I32LE, H5T_NATIVE_INT, &value);
+}
+
+void Object::write_attribute(const std::string& name, double value) const {
+  write_scalar_attribute(*this, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value);
+}
+
+void Object::write_attribute(const std::string& name,
+                             const std::vector<std::string>& values) const {
+  if (H5Aexists(id(), name.c_str()) > 0 && H5Adelete(id(), name.c_str()) < 0)
+    fail("cannot replace attribute '" + name + "'");
+  Handle type = string_type(StringStorage::Variable, 0);
+  const hsize_t n = values.size();
+  Handle space(values.empty() ? H5Screate(H5S_NULL) : H5Screate_simple(1, &n, nullptr));
+  Handle attr(H5Acreate2(id(), name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT));
+  if (!attr) fail("cannot create attribute '" + name + "'");
+  auto p = pointers(values);
+  if (!values.empty() && H5Awrite(attr.get(), type.get(), p.data()) < 0)
+    fail("cannot write attribute '" + name + "'");
+}
+
+bool Object::has_attribute(const std::string& name) const {
+  const htri_t e = H5Aexists(id(), name.c_str());
+  if (e < 0) fail("cannot look up attribute '" + name + "'");
+  return e > 0;
+}
+
+std::string Object::read_string_attribute(const std::string& name) const {
+  Handle attr = open_attribute(*this, name);
+  require_single(*this, attr.get(), name);
+  Handle type(H5Aget_type(attr.get()));
+  const hid_t a = attr.get();
+  auto read = [a](hid_t mem, void* buffer) { return H5Aread(a, mem, buffer); };
+  auto fail_here = [&](const std::string& what) { fail("attribute '" + name + "': " + what); };
+  return read_text(type.get(), 1, read, fail_here).front();
+}
+
+std::vector<std::string> Object::read_strings_attribute(const std::string& name) const {
+  Handle attr = open_attribute(*this, name);
+  Handle space(H5Aget_space(attr.get()));
+  const hssize_t n = H5Sget_simple_extent_npoints(space.get());
+  if (n < 0) fail("attribute '" + name + "': cannot get its size");
+  Handle type(H5Aget_type(attr.get()));
+  const hid_t a = attr.get();
+  auto read = [a](hid_t mem, void* buffer) { return H5Aread(a, mem, buffer); };
+  auto fail_here = [&](const std::string& what) { fail("attribute '" + name + "': " + what); };
+  return read_text(type.get(), static_cast<std::size_t>(n), read, fail_here);
+}
+
+long long Object::read_int_attribute(const std::string& name) const {
+  return read_numeric_attribute<long long>(*this, name, H5T_NATIVE_LLONG);
+}
+
+double Object::read_double_attribute(const std::string& name) const {
+  return read_numeric_attribute<double>(*this, name, H5T_NATIVE_DOUBLE);
+}
+
+// ---------------------------------------------------------------------------------- Dataset
+
+Handle Dataset::space() const {
+  Handle s(H5Dget_space(id()));
+  if (!s) fail("cannot get dataspace");
+  return s;
+}
+
+Handle Dataset::type() const {
+  Handle t(H5Dget_type(id()));
+  if (!t) fail("cannot get datatype");
+  return t;
+}
+
+std::vector<hsize_t> Dataset::shape() const {
+  Handle s = space();
+  const int rank = H5Sget_simple_extent_ndims(s.get());
+  if (rank < 0) fail("cannot get rank");
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+  if (rank > 0) H5Sget_simple_extent_dims(s.get(), dims.data(), nullptr);
+  return dims;
+}
+
+std::size_t Dataset::size() const { return product(shape()); }
+
+void Dataset::read_into(hid_t mem_type, void* buffer) const {
+  if (size() == 0) return;
+  if (H5Dread(id(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer) < 0) fail("cannot read");
+}
+
+std::vector<double> Dataset::read_doubles() const {
+  std::vector<double> v(size());
+  read_into(H5T_NATIVE_DOUBLE, v.data());
+  return v;
+}
+
+std::vector<int> Dataset::read_ints() const {
+  std::vector<int> v(size());
+  read_into(H5T_NATIVE_INT, v.data());
+  return v;
+}
+
+std::vector<std::int8_t> Dataset::read_int8s() const {
+  std::vector<std::int8_t> v(size());
+  read_into(H5T_NATIVE_INT8, v.data());
+  return v;
+}
+
+std::vector<std::string> Dataset::read_strings() const {
+  Handle t = type();
+  const hid_t d = id();
+  auto read = [d](hid_t mem, void* buffer) {
+    return H5Dread(d, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer);
+  };
+  return read_text(t.get(), size(), read, [this](const std::string& what) { fail(what); });
+}
+
+std::string Dataset::read_string() const {
+  auto v = read_strings();
+  if (v.size() != 1) fail(fmt::format("expected one string, found {}", v.size()));
+  return v.front();
+}
+
+std::vector<std::complex<double>> Dataset::read_complex() const {
+  Handle t = type();
+  if (H5Tget_class(t.get()) != H5T_COMPOUND || H5Tget_member_index(t.get(), "r") < 0 ||
+      H5Tget_member_index(t.get(), "i") < 0)
+    fail("not a complex compound {r, i}");
+  Handle mem = complex_type(H5T_NATIVE_DOUBLE);
+  // std::complex<double> is laid out as double[2]: {r, i}
+  std::vector<std::complex<double>> v(size());
+  read_into(mem.get(), v.data());
+  return v;
+}
+
+namespace {
+
+// In-memory layout of one table member; strings as char* (variable) or char[size] (fixed).
+struct Member {
+  std::string name;
+  Column::Kind kind;
+  bool variable = false;
+  std::size_t size = 0, offset = 0;
+};
+
+std::size_t aligned(std::size_t offset, std::size_t size) {
+  const std::size_t a = std::min<std::size_t>(size, alignof(std::max_align_t));
+  return (offset + a - 1) / a * a;
+}
+
+Handle member_type(const Member& m) {
+  switch (m.kind) {
+    case Column::Kind::String:
+      return string_type(m.variable ? StringStorage::Variable : StringStorage::Fixed, m.size);
+    case Column::Kind::Double:
+      return Handle(H5Tcopy(H5T_NATIVE_DOUBLE));
+    case Column::Kind::Int8:
+      return Handle(H5Tcopy(H5T_NATIVE_INT8));
+  }
+  return Handle();
+}
+
+// Lay the members out in memory (natural alignment); returns the row size.
+std::size_t lay_out(std::vector<Member>& members) {
+  std::size_t offset = 0;
+  for (auto& m : members) {
+    const std::size_t align = m.kind == Column::Kind::String && !m.variable ? 1 : m.size;
+    m.offset = aligned(offset, align);
+    offset = m.offset + m.size;
+  }
+  return aligned(offset, alignof(double));
+}
+
+Handle compound_type(const std::vector<Member>& members, std::size_t row) {
+  Handle t(H5Tcreate(H5T_COMPOUND, std::max<std::size_t>(row, 1)));
+  for (const auto& m : members) {
+    Handle mt = member_type(m);
+    H5Tinsert(t.get(), m.name.c_str(), m.offset, mt.get());
+  }
+  return t;
+}
+
+Member member_for(const Column& c, StringStorage storage) {
+  Member m{c.name, c.kind};
+  if (c.kind == Column::Kind::String) {
+    m.variable = storage == StringStorage::Variable;
+    m.size = m.variable ? sizeof(char*) : std::max<std::size_t>(longest(c.strings), 1);
+  } else {
+    m.size = c.kind == Column::Kind::Double ? sizeof(double) : 1;
+  }
+  return m;
+}
+
+void pack_column(const Column& c, const Member& m, std::size_t row,
+                 std::vector<unsigned char>& buf) {
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    unsigned char* field = buf.data() + i * row + m.offset;
+    switch (c.kind) {
+      case Column::Kind::String:
+        if (m.variable) {
+          const char* p = c.strings[i].c_str();
+          std::memcpy(field, &p, sizeof p);
+        } else {
+          std::memcpy(field, c.strings[i].data(), c.strings[i].size());
+        }
+        break;
+      case Column::Kind::Double:
+        std::memcpy(field, &c.doubles[i], sizeof(double));
+        break;
+      case Column::Kind::Int8:
+        std::memcpy(field, &c.int8s[i], 1);
+        break;
+    }
+  }
+}
+
+Member member_from_file(hid_t file_type, unsigned index) {
+  char* name = H5Tget_member_name(file_type, index);
+  Member m{name ? name : "", Column::Kind::Double};
+  H5free_memory(name);
+  Handle mt(H5Tget_member_type(file_type, index));
+  const H5T_class_t cls = H5Tget_class(mt.get());
+  if (cls == H5T_STRING) {
+    m.kind = Column::Kind::String;
+    m.variable = H5Tis_variable_str(mt.get()) > 0;
+    m.size = m.variable ? sizeof(char*) : H5Tget_size(mt.get());
+  } else if (cls == H5T_INTEGER && H5Tget_size(mt.get()) == 1) {
+    m.kind = Column::Kind::Int8;
+    m.size = 1;
+  } else {
+    m.size = sizeof(double);  // other numbers are converted to double
+  }
+  return m;
+}
+
+Column unpack_column(const Member& m, std::size_t n, std::size_t row,
+                     const std::vector<unsigned char>& buf) {
+  Column c;
+  c.name = m.name;
+  c.kind = m.kind;
+  for (std::size_t i = 0; i < n; ++i) {
+    const unsigned char* field = buf.data() + i * row + m.offset;
+    if (m.kind == Column::Kind::String && m.variable) {
+      char* p = nullptr;
+      std::memcpy(&p, field, sizeof p);
+      c.strings.emplace_back(p ? p : "");
+      H5free_memory(p);
+    } else if (m.kind == Column::Kind::String) {
+      const char* s = reinterpret_cast<const char*>(field);
+      c.strings.emplace_back(s, strnlen(s, m.size));
+    } else if (m.kind == Column::Kind::Double) {
+      double v;
+      std::memcpy(&v, field, sizeof v);
+      c.doubles.push_back(v);
+    } else {
+      c.int8s.push_back(static_cast<std::int8_t>(*field));
+    }
+  }
+  return c;
+}
+
+}  // namespace
+
+Table Dataset::read_table() const {
+  Handle t = type();
+  if (H5Tget_class(t.get()) != H5T_COMPOUND) fail("not a compound table");
+  std::vector<Member> members;
+  const int count = H5Tget_nmembers(t.get());
+  for (int k = 0; k < count; ++k)
+    members.push_back(member_from_file(t.get(), static_cast<unsigned>(k)));
+  const std::size_t row = lay_out(members);
+  Handle mem = compound_type(members, row);
+  const std::size_t n = size();
+  std::vector<unsigned char> buf(n * row, 0);
+  read_into(mem.get(), buf.data());
+  Table table;
+  for (const auto& m : members) table.push_back(unpack_column(m, n, row, buf));
+  return table;
+}
+
+void Dataset::make_dimension_scale(const std::string& name) const {
+  // As H5DSset_scale (hdf5_hl): NUL-terminated ASCII strings, size = length + 1.
+  for (const auto& [attr, text] :
+       {std::pair<std::string, std::string>{"CLASS", "DIMENSION_SCALE"}, {"NAME", name}}) {
+    Handle t(H5Tcopy(H5T_C_S1));
+    H5Tset_size(t.get(), text.size() + 1);
+    H5Tset_strpad(t.get(), H5T_STR_NULLTERM);
+    write_scalar_attribute(*this, attr, t.get(), t.get(), text.c_str());
+  }
+}
+
+namespace {
+// The REFERENCE_LIST element of hdf5_hl (H5DS.c: ds_list_t).
+struct ScaleReference {
+  hobj_ref_t ref;
+  unsigned int dim_idx;
+};
+
+hobj_ref_t reference_to(const Object& o) {
+  hobj_ref_t ref{};
+  if (H5Rcreate(&ref, o.id(), ".", H5R_OBJECT, -1) < 0) o.fail("cannot make an object reference");
+  return ref;
+}
+
+void write_dimension_list(const Dataset& d, hobj_ref_t scale, unsigned dim) {
+  const std::size_t rank = d.shape().size();
+  if (dim >= rank) d.fail(fmt::format("no dimension {} to attach a scale to", dim));
+  std::vector<hvl_t> list(rank, hvl_t{0, nullptr});
+  list[dim] = hvl_t{1, &scale};
+  Handle type(H5Tvlen_create(H5T_STD_REF_OBJ));
+  const hsize_t n = rank;
+  Handle space(H5Screate_simple(1, &n, nullptr));
+  Handle attr(
+      H5Acreate2(d.id(), "DIMENSION_LIST", type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT));
+  if (!attr || H5Awrite(attr.get(), type.get(), list.data()) < 0)
+    d.fail("cannot write attribute 'DIMENSION_LIST'");
+}
+}  // namespace
+
+void Dataset::attach_as_scale(const std::vector<const Dataset*>& datasets, unsigned dim) const {
+  const hobj_ref_t self = reference_to(*this);
+  std::vector<ScaleReference> refs(datasets.size());
+  std::memset(refs.data(), 0, refs.size() * sizeof(ScaleReference));  // padding is written too
+  for (std::size_t k = 0; k < datasets.size(); ++k) {
+    write_dimension_list(*datasets[k], self, dim);
+    refs[k].ref = reference_to(*datasets[k]);
+    refs[k].dim_idx = dim;
+  }
+  if (refs.empty()) return;
+  Handle type(H5Tcreate(H5T_COMPOUND, sizeof(ScaleReference)));
+  H5Tinsert(type.get(), "dataset", offsetof(ScaleReference, ref), H5T_STD_REF_OBJ);
+  H5Tinsert(type.get(), "dimension", offsetof(ScaleReference, dim_idx), H5T_NATIVE_INT);
+  const hsize_t n = refs.size();
+  Handle space(H5Screate_simple(1, &n, nullptr));
+  Handle attr(
+      H5Acreate2(id(), "REFERENCE_LIST", type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT));
+  if (!attr || H5Awrite(attr.get(), type.get(), refs.data()) < 0)
+    fail("cannot write attribute 'REFERENCE_LIST'");
+}
+
+// ---------------------------------------------------------------------------------- Group
+
+Group Group::create_group(const std::string& name) const {
+  Handle lcpl = utf8_link_plist();
+  Handle gcpl = untimed_plist(H5P_GROUP_CREATE);
+  Handle g(H5Gcreate2(id(), name.c_str(), lcpl.get(), gcpl.get(), H5P_DEFAULT));
+  if (!g) fail("cannot create group '" + name + "'");
+  return Group(std::move(g), file_, child_path(name));
+}
+
+Group Group::open_group(const std::string& name) const {
+  if (!contains(name)) fail("missing group '" + name + "'");
+  Handle g(H5Gopen2(id(), name.c_str(), H5P_DEFAULT));
+  if (!g) fail("cannot open group '" + name + "'");
+  return Group(std::move(g), file_, child_path(name));
+}
+
+Dataset Group::open_dataset(const std::string& name) const {
+  if (!contains(name)) fail("missing dataset '" + name + "'");
+  Handle d(H5Dopen2(id(), name.c_str(), H5P_DEFAULT));
+  if (!d) fail("cannot open dataset '" + name + "'");
+  return Dataset(std::move(d), file_, child_path(name));
+}
+
+bool Group::contains(const std::string& name) const {
+  if (name.empty() || name.find('/') != std::string::npos) return false;
+  const htri_t e = H5Lexists(id(), name.c_str(), H5P_DEFAULT);
+  if (e < 0) fail("cannot look up '" + name + "'");
+  return e > 0;
+}
+
+namespace {
+herr_t collect_name(hid_t, const char* name, const H5L_info_t*, void* data) {
+  static_cast<std::vector<std::string>*>(data)->emplace_back(name);
+  return 0;
+}
+}  // namespace
+
+std::vector<std::string> Group::member_names() const {
+  std::vector<std::string> names;
+  hsize_t index = 0;
+  if (H5Literate(id(), H5_INDEX_NAME, H5_ITER_INC, &index, collect_name, &names) < 0)
+    fail("cannot list members");
+  return names;
+}
+
+Dataset Group::create_dataset(const std::string& name, hid_t file_type,
+                              const std::vector<hsize_t>& shape) const {
+  Handle space = simple_space(shape);
+  Handle lcpl = utf8_link_plist();
+  Handle dcpl = untimed_plist(H5P_DATASET_CREATE);
+  Handle d(
+      H5Dcreate2(id(), name.c_str(), file_type, space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT));
+  if (!d) fail("cannot create dataset '" + name + "'");
+  return Dataset(std::move(d), file_, child_path(name));
+}
+
+Dataset Group::write_numeric(const std::string& name, hid_t file_type, hid_t mem_type,
+                             const void* data, std::size_t count,
+                             std::vector<hsize_t> shape) const {
+  if (shape.empty()) shape = {count};
+  if (product(shape) != count)
+    fail(fmt::format("dataset '{}': {} values do not fill its shape", name, count));
+  Dataset d = create_dataset(name, file_type, shape);
+  if (count > 0 && H5Dwrite(d.id(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+    d.fail("cannot write");
+  return d;
+}
+
+Dataset Group::write_doubles(const std::string& name, const std::vector<double>& values,
+                             std::vector<hsize_t> shape) const {
+  return write_numeric(name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, values.data(), values.size(),
+                       std::move(shape));
+}
+
+Dataset Group::write_ints(const std::string& name, const std::vector<int>& values,
+                          std::vector<hsize_t> shape) const {
+  return write_numeric(name, H5T_STD_I32LE, H5T_NATIVE_INT, values.data(), values.size(),
+                       std::move(shape));
+}
+
+Dataset Group::write_int8s(const std::string& name, const std::vector<std::int8_t>& values,
+                           std::vector<hsize_t> shape) const {
+  return write_numeric(name, H5T_STD_I8LE, H5T_NATIVE_INT8, values.data(), values.size(),
+                       std::move(shape));
+}
+
+Dataset Group::write_complex(const std::string& name,
+                             const std::vector<std::complex<double>>& values,
+                             std::vector<hsize_t> shape) const {
+  Handle file_type = complex_type(H5T_IEEE_F64LE);
+  Handle mem_type = complex_type(H5T_NATIVE_DOUBLE);
+  return write_numeric(name, file_type.get(), mem_type.get(), values.data(), values.size(),
+                       std::move(shape));
+}
+
+namespace {
+void write_text(const Dataset& d, const std::vector<std::string>& values, StringStorage storage,
+                hid_t type, std::size_t size) {
+  if (values.empty()) return;
+  herr_t status;
+  if (storage == StringStorage::Variable) {
+    auto p = pointers(values);
+    status = H5Dwrite(d.id(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data());
+  } else {
+    auto buffer = pack_fixed(values, size);
+    status = H5Dwrite(d.id(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data());
+  }
+  if (status < 0) d.fail("cannot write");
+}
+}  // namespace
+
+Dataset Group::write_strings(const std::string& name, const std::vector<std::string>& values,
+                             StringStorage storage) const {
+  const std::size_t size = std::max<std::size_t>(longest(values), 1);
+  Handle type = string_type(storage, size);
+  Dataset d = create_dataset(name, type.get(), {values.size()});
+  write_text(d, values, storage, type.get(), size);
+  return d;
+}
+
+Dataset Group::write_string(const std::string& name, const std::string& value,
+                            StringStorage storage) const {
+  const std::size_t size = std::max<std::size_t>(value.size(), 1);
+  Handle type = string_type(storage, size);
+  Dataset d = create_dataset(name, type.get(), {});
+  write_text(d, {value}, storage, type.get(), size);
+  return d;
+}
+
+Dataset Group::write_table(const std::string& name, const Table& table,
+                           StringStorage storage) const {
+  const std::size_t n = table.empty() ? 0 : table.front().size();
+  std::vector<Member> members;
+  for (const auto& c : table) {
+    if (c.size() != n)
+      fail(fmt::format("table '{}': column '{}' has {} rows, not {}", name, c.name, c.size(), n));
+    members.push_back(member_for(c, storage));
+  }
+  const std::size_t row = lay_out(members);
+  Handle mem = compound_type(members, row);
+  Handle file_type(H5Tcopy(mem.get()));
+  H5Tpack(file_type.get());  // no padding bytes in the file
+  Dataset d = create_dataset(name, file_type.get(), {n});
+  std::vector<unsigned char> buf(n * row, 0);
+  for (std::size_t k = 0; k < table.size(); ++k) pack_column(table[k], members[k], row, buf);
+  if (n > 0 && H5Dwrite(d.id(), mem.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0)
+    d.fail("cannot write");
+  return d;
+}
+
+// ---------------------------------------------------------------------------------- File
+
+File File::create(const std::string& path) {
+  silence_hdf5();
+  Handle fcpl = untimed_plist(H5P_FILE_CREATE);  // the root group, too, without times
+  Handle fapl = make_plist(H5P_FILE_ACCESS);
+  // Pinned format (1.8 objects, readable by HDF5 >= 1.8): output does not change with the
+  // library's defaults. Strong close: close() really flushes and closes everything.
+  H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18);
+  H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG);
+  Handle f(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()));
+  if (!f) fail_file(path, "cannot create HDF5 file");
+  return File(std::move(f), path, "/");
+}
+
+File File::open(const std::string& path) {
+  silence_hdf5();
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw IoError(fmt::format("{}: no such file", path));
+  if (std::filesystem::is_directory(path, ec))
+    throw IoError(fmt::format("{}: is a directory", path));
+  const htri_t hdf5 = H5Fis_hdf5(path.c_str());
+  if (hdf5 < 0) fail_file(path, "cannot read");
+  if (hdf5 == 0) throw IoError(fmt::format("{}: not an HDF5 file", path));
+  Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+  if (!f) fail_file(path, "cannot open HDF5 file");
+  return File(std::move(f), path, "/");
+}
+
+void File::close() {
+  if (!handle_) return;
+  if (H5Fclose(handle_.release()) < 0) fail_file(file_, "cannot close (write) HDF5 file");
+}
+
+bool is_hdf5(const std::string& path) {
+  silence_hdf5();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return false;
+  const htri_t r = H5Fis_hdf5(path.c_str());
+  H5Eclear2(H5E_DEFAULT);
+  return r > 0;
+}
+
+}  // namespace ccflutter::io::h5

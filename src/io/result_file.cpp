@@ -1,0 +1,568 @@
+#include "ccflutter/io/result_file.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <functional>
+#include <regex>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "ccflutter/core/version.hpp"
+#include "ccflutter/io/checksum.hpp"
+#include "ccflutter/io/hdf5.hpp"
+
+namespace ccflutter::io {
+
+namespace {
+
+using h5::Column;
+using h5::Dataset;
+using h5::Group;
+using stability::CaseResult;
+
+const char* const kStudyColumns[] = {"case_id", "case_key", "status"};
+
+// ------------------------------------------------------------------ names and validation
+
+// Group name of a case id: '/' separates HDF5 paths and "." is the group itself.
+std::string group_name(const std::string& id) {
+  if (id == ".") return "%2E";
+  std::string out;
+  for (char ch : id) {
+    if (ch == '%')
+      out += "%25";
+    else if (ch == '/')
+      out += "%2F";
+    else
+      out += ch;
+  }
+  return out;
+}
+
+void check_case(const ResultCase& c, const std::vector<std::string>* swept_keys) {
+  if (c.id.empty()) throw Error(fmt::format("case {}: empty case id", c.index));
+  if (!swept_keys) return;
+  std::set<std::string> keys;
+  for (const auto& p : c.parameters) keys.insert(p.first);
+  const std::set<std::string> swept(swept_keys->begin(), swept_keys->end());
+  if (keys != swept || keys.size() != c.parameters.size())
+    throw Error(fmt::format("case {} '{}': its parameters are not the swept keys [{}]", c.index,
+                            c.id, fmt::join(*swept_keys, ", ")));
+}
+
+// The YAML text of swept key `key` in case `c` (present: checked by check_case).
+const std::string& parameter_text(const ResultCase& c, const std::string& key) {
+  for (const auto& [k, text] : c.parameters)
+    if (k == key) return text;
+  throw Error(fmt::format("case '{}': no parameter '{}'", c.id, key));
+}
+
+void check_swept_keys(const std::vector<std::string>& keys) {
+  std::set<std::string> seen;
+  for (const auto& k : keys) {
+    const bool reserved =
+        std::find(std::begin(kStudyColumns), std::end(kStudyColumns), k) != std::end(kStudyColumns);
+    if (k.empty() || k == "." || k.find('/') != std::string::npos || reserved ||
+        !seen.insert(k).second)
+      throw Error(
+          fmt::format("swept key '{}' cannot name a dataset in /study (empty, repeated, "
+                      "contains '/', or one of case_id, case_key, status)",
+                      k));
+  }
+}
+
+// The cases in index order; ids and indices must not repeat.
+std::vector<const ResultCase*> ordered_cases(const ResultFile& file) {
+  check_swept_keys(file.swept_keys);
+  std::vector<const ResultCase*> cases;
+  std::set<std::string> ids;
+  for (const auto& c : file.cases) {
+    check_case(c, &file.swept_keys);
+    if (!ids.insert(group_name(c.id)).second)
+      throw Error(fmt::format("case id '{}' repeats", c.id));
+    cases.push_back(&c);
+  }
+  std::stable_sort(cases.begin(), cases.end(),
+                   [](const ResultCase* a, const ResultCase* b) { return a->index < b->index; });
+  for (std::size_t k = 1; k < cases.size(); ++k)
+    if (cases[k]->index == cases[k - 1]->index)
+      throw Error(fmt::format("case index {} repeats ('{}' and '{}')", cases[k]->index,
+                              cases[k - 1]->id, cases[k]->id));
+  return cases;
+}
+
+// ------------------------------------------------------------------ matrices (row-major on disk)
+
+template <class Matrix>
+std::vector<hsize_t> shape_of(const Matrix& m) {
+  return {static_cast<hsize_t>(m.rows()), static_cast<hsize_t>(m.cols())};
+}
+
+template <class Matrix>
+std::vector<typename Matrix::Scalar> row_major(const Matrix& m) {
+  std::vector<typename Matrix::Scalar> v;
+  v.reserve(static_cast<std::size_t>(m.size()));
+  for (Eigen::Index i = 0; i < m.rows(); ++i)
+    for (Eigen::Index j = 0; j < m.cols(); ++j) v.push_back(m(i, j));
+  return v;
+}
+
+std::vector<std::int8_t> flags_row_major(const Eigen::MatrixXi& m, const std::string& id) {
+  std::vector<std::int8_t> v;
+  for (int x : row_major(m)) {
+    if (x < -128 || x > 127)
+      throw Error(fmt::format("case '{}': tracking_flagged value {} does not fit int8", id, x));
+    v.push_back(static_cast<std::int8_t>(x));
+  }
+  return v;
+}
+
+template <class Scalar>
+Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> from_row_major(const Dataset& d,
+                                                                     std::vector<Scalar> v) {
+  const auto s = d.shape();
+  if (s.size() != 2) d.fail(fmt::format("expected 2 dimensions, found {}", s.size()));
+  using RowMajor = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  return Eigen::Map<RowMajor>(v.data(), static_cast<Eigen::Index>(s[0]),
+                              static_cast<Eigen::Index>(s[1]));
+}
+
+// ------------------------------------------------------------------ writing a case
+
+void set_units(const Dataset& d, const std::string& units) { d.write_attribute("units", units); }
+
+void write_case_attributes(const Group& g, const ResultCase& c) {
+  g.write_attribute("id", c.id);
+  g.write_attribute("index", c.index);
+  g.write_attribute("key", c.key);
+  g.write_attribute("status", stability::to_string(c.result.status));
+  g.write_attribute("message", c.result.message);
+  g.write_attribute("units", to_string(c.result.units));
+}
+
+// The curves against airspeed; velocity is the dimension scale of their first dimension.
+void write_curves(const Group& g, const ResultCase& c) {
+  const CaseResult& r = c.result;
+  const std::string v_units = unit_names(r.units).velocity;
+  Dataset velocity = g.write_doubles("velocity", r.velocity);
+  set_units(velocity, v_units);
+  Dataset mach = g.write_doubles("mach", r.mach);
+  set_units(mach, "1");
+  Dataset eigenvalue =
+      g.write_complex("eigenvalue", row_major(r.eigenvalue), shape_of(r.eigenvalue));
+  set_units(eigenvalue, "rad/s");
+  Dataset damping = g.write_doubles("damping", row_major(r.damping), shape_of(r.damping));
+  set_units(damping, "1");
+  Dataset frequency = g.write_doubles("frequency", row_major(r.frequency), shape_of(r.frequency));
+  set_units(frequency, "rad/s");
+  Dataset confidence = g.write_doubles("tracking_confidence", row_major(r.tracking_confidence),
+                                       shape_of(r.tracking_confidence));
+  set_units(confidence, "1");
+  Dataset flagged = g.write_int8s("tracking_flagged", flags_row_major(r.tracking_flagged, c.id),
+                                  shape_of(r.tracking_flagged));
+  set_units(flagged, "1");
+  velocity.make_dimension_scale("velocity");
+  std::vector<const Dataset*> along_v;
+  for (const Dataset* d : {&mach, &eigenvalue, &damping, &frequency, &confidence, &flagged})
+    if (d->shape().front() == r.velocity.size()) along_v.push_back(d);
+  velocity.attach_as_scale(along_v, 0);
+}
+
+h5::Table crossings_table(const std::vector<stability::Crossing>& crossings) {
+  std::vector<std::string> mode, kind;
+  std::vector<double> velocity, frequency, mach, threshold;
+  std::vector<std::int8_t> at_start;
+  for (const auto& x : crossings) {
+    mode.push_back(x.mode);
+    kind.push_back(stability::to_string(x.kind));
+    velocity.push_back(x.velocity);
+    frequency.push_back(x.frequency);
+    mach.push_back(x.mach);
+    threshold.push_back(x.damping_threshold);
+    at_start.push_back(x.at_sweep_start ? 1 : 0);
+  }
+  return {Column::of_strings("mode", mode),
+          Column::of_strings("kind", kind),
+          Column::of_doubles("velocity", velocity),
+          Column::of_doubles("frequency", frequency),
+          Column::of_doubles("mach", mach),
+          Column::of_doubles("damping_threshold", threshold),
+          Column::of_int8s("at_sweep_start", at_start)};
+}
+
+h5::Table min_damping_table(const std::vector<stability::MinDamping>& rows) {
+  std::vector<std::string> mode;
+  std::vector<double> damping, velocity, required;
+  for (const auto& m : rows) {
+    mode.push_back(m.mode);
+    damping.push_back(m.damping);
+    velocity.push_back(m.velocity);
+    required.push_back(m.required_structural_damping);
+  }
+  return {Column::of_strings("mode", mode), Column::of_doubles("damping", damping),
+          Column::of_doubles("velocity", velocity),
+          Column::of_doubles("required_structural_damping", required)};
+}
+
+void write_modes_and_tables(const Group& g, const CaseResult& r) {
+  const std::string v_units = unit_names(r.units).velocity;
+  set_units(g.write_strings("mode_label", r.mode_label), "");
+  set_units(g.write_doubles("natural_frequency", r.natural_frequency), "rad/s");
+  set_units(
+      g.write_table("crossings", crossings_table(r.crossings)),
+      fmt::format("velocity [{}], frequency [rad/s], mach [1], damping_threshold [1]", v_units));
+  set_units(g.write_table("min_damping", min_damping_table(r.min_damping)),
+            fmt::format("damping [1], velocity [{}], required_structural_damping [1]", v_units));
+  set_units(g.write_strings("notes", r.notes), "");
+}
+
+void write_case_group(const Group& cases, const ResultCase& c) {
+  Group g = cases.create_group(group_name(c.id));
+  write_case_attributes(g, c);
+  set_units(g.write_string("config_yaml", c.resolved_yaml), "");
+  write_curves(g, c);
+  write_modes_and_tables(g, c.result);
+}
+
+// ------------------------------------------------------------------ reading a case
+
+std::vector<double> read_vector(const Group& g, const std::string& name) {
+  Dataset d = g.open_dataset(name);
+  if (d.shape().size() != 1) d.fail("expected one dimension");
+  return d.read_doubles();
+}
+
+const Column& column(const Dataset& d, const h5::Table& t, const std::string& name,
+                     Column::Kind kind) {
+  for (const auto& c : t)
+    if (c.name == name) {
+      if (c.kind != kind) d.fail("member '" + name + "' has the wrong type");
+      return c;
+    }
+  d.fail("missing member '" + name + "'");
+}
+
+std::vector<stability::Crossing> read_crossings(const Group& g) {
+  Dataset d = g.open_dataset("crossings");
+  const h5::Table t = d.read_table();
+  using K = Column::Kind;
+  const auto& mode = column(d, t, "mode", K::String).strings;
+  const auto& kind = column(d, t, "kind", K::String).strings;
+  const auto& velocity = column(d, t, "velocity", K::Double).doubles;
+  const auto& frequency = column(d, t, "frequency", K::Double).doubles;
+  const auto& mach = column(d, t, "mach", K::Double).doubles;
+  const auto& threshold = column(d, t, "damping_threshold", K::Double).doubles;
+  const auto& at_start = column(d, t, "at_sweep_start", K::Int8).int8s;
+  std::vector<stability::Crossing> out;
+  for (std::size_t k = 0; k < mode.size(); ++k)
+    out.push_back({mode[k], stability::crossing_kind_from_string(kind[k]), velocity[k],
+                   frequency[k], mach[k], threshold[k], at_start[k] != 0});
+  return out;
+}
+
+std::vector<stability::MinDamping> read_min_damping(const Group& g) {
+  Dataset d = g.open_dataset("min_damping");
+  const h5::Table t = d.read_table();
+  using K = Column::Kind;
+  const auto& mode = column(d, t, "mode", K::String).strings;
+  const auto& damping = column(d, t, "damping", K::Double).doubles;
+  const auto& velocity = column(d, t, "velocity", K::Double).doubles;
+  const auto& required = column(d, t, "required_structural_damping", K::Double).doubles;
+  std::vector<stability::MinDamping> out;
+  for (std::size_t k = 0; k < mode.size(); ++k)
+    out.push_back({mode[k], damping[k], velocity[k], required[k]});
+  return out;
+}
+
+void read_case_attributes(const Group& g, ResultCase& c) {
+  CaseResult& r = c.result;
+  c.id = g.read_string_attribute("id");
+  c.index = static_cast<int>(g.read_int_attribute("index"));
+  c.key = g.read_string_attribute("key");
+  const std::string status = g.read_string_attribute("status");
+  if (status != "ok" && status != "failed") g.fail("unknown status '" + status + "'");
+  r.status = status == "ok" ? stability::CaseStatus::Ok : stability::CaseStatus::Failed;
+  r.message = g.read_string_attribute("message");
+  const std::string units = g.read_string_attribute("units");
+  if (units != "US" && units != "SI") g.fail("unknown units '" + units + "'");
+  r.units = units == "US" ? UnitSystem::US : UnitSystem::SI;
+}
+
+ResultCase read_case_group(const Group& g) {
+  ResultCase c;
+  read_case_attributes(g, c);
+  CaseResult& r = c.result;
+  c.resolved_yaml = g.open_dataset("config_yaml").read_string();
+  r.velocity = read_vector(g, "velocity");
+  r.mach = read_vector(g, "mach");
+  Dataset eigenvalue = g.open_dataset("eigenvalue");
+  r.eigenvalue = from_row_major(eigenvalue, eigenvalue.read_complex());
+  const std::pair<const char*, Eigen::MatrixXd*> real_matrices[] = {
+      {"damping", &r.damping},
+      {"frequency", &r.frequency},
+      {"tracking_confidence", &r.tracking_confidence}};
+  for (const auto& [name, m] : real_matrices) {
+    Dataset d = g.open_dataset(name);
+    *m = from_row_major(d, d.read_doubles());
+  }
+  Dataset flagged = g.open_dataset("tracking_flagged");
+  r.tracking_flagged = from_row_major(flagged, flagged.read_ints());
+  r.mode_label = g.open_dataset("mode_label").read_strings();
+  r.natural_frequency = read_vector(g, "natural_frequency");
+  r.crossings = read_crossings(g);
+  r.min_damping = read_min_damping(g);
+  r.notes = g.open_dataset("notes").read_strings();
+  return c;
+}
+
+// ------------------------------------------------------------------ /study and the root
+
+void write_parameter(const Group& study, const std::string& key,
+                     const std::vector<std::string>& texts) {
+  std::vector<double> numbers;
+  for (const auto& t : texts)
+    if (auto x = plain_number(t)) numbers.push_back(*x);
+  if (numbers.size() == texts.size()) {
+    Dataset d = study.write_doubles(key, numbers);
+    d.write_attribute("yaml_text", texts);  // "45" and "45.0" are one double
+    set_units(d, "config");
+  } else {
+    set_units(study.write_strings(key, texts), "config");
+  }
+}
+
+void write_study(const h5::File& f, const ResultFile& rf,
+                 const std::vector<const ResultCase*>& cases) {
+  Group study = f.create_group("study");
+  study.write_attribute("swept_keys", rf.swept_keys);
+  std::vector<std::string> ids, keys, status;
+  for (const auto* c : cases) {
+    ids.push_back(c->id);
+    keys.push_back(c->key);
+    status.push_back(stability::to_string(c->result.status));
+  }
+  set_units(study.write_strings("case_id", ids), "");
+  set_units(study.write_strings("case_key", keys), "");
+  set_units(study.write_strings("status", status), "");
+  for (std::size_t k = 0; k < rf.swept_keys.size(); ++k) {
+    std::vector<std::string> texts;
+    for (const auto* c : cases) texts.push_back(parameter_text(*c, rf.swept_keys[k]));
+    write_parameter(study, rf.swept_keys[k], texts);
+  }
+}
+
+std::vector<std::string> read_parameter(const Group& study, const std::string& key, std::size_t n) {
+  Dataset d = study.open_dataset(key);
+  auto texts =
+      d.has_attribute("yaml_text") ? d.read_strings_attribute("yaml_text") : d.read_strings();
+  if (texts.size() != n) d.fail(fmt::format("{} values for {} cases", texts.size(), n));
+  return texts;
+}
+
+void write_provenance(const h5::Object& root, const ResultFile& rf,
+                      const std::vector<const ResultCase*>& cases) {
+  const auto failed = std::count_if(cases.begin(), cases.end(), [](const ResultCase* c) {
+    return c->result.status == stability::CaseStatus::Failed;
+  });
+  root.write_attribute("schema", kResultSchema);
+  root.write_attribute("schema_version", kSchemaVersion);
+  root.write_attribute("software_version",
+                       rf.software_version.empty() ? software_version() : rf.software_version);
+  root.write_attribute("git_commit", rf.git_commit.empty() ? git_commit() : rf.git_commit);
+  root.write_attribute("created_utc", rf.created_utc.empty() ? utc_now() : rf.created_utc);
+  root.write_attribute("command_line", rf.command_line);
+  root.write_attribute("n_cases", static_cast<int>(cases.size()));
+  root.write_attribute("n_failed", static_cast<int>(failed));
+  root.write_attribute("complete", rf.complete ? 1 : 0);
+  root.write_attribute("study_name", rf.study_name);
+  root.write_attribute("study_cases", rf.study_cases);  // 0: not known to the writer
+}
+
+// schema must be `expected`, schema_version 1.x.
+void check_schema(const h5::File& f, const char* expected) {
+  if (!f.has_attribute("schema"))
+    throw ResultFileError(
+        fmt::format("{}: not a ccflutter file (no 'schema' attribute)", f.file_name()));
+  const std::string schema = f.read_string_attribute("schema");
+  if (schema != expected)
+    throw ResultFileError(fmt::format("{}: schema '{}', expected '{}'{}", f.file_name(), schema,
+                                      expected,
+                                      schema == kCaseEntrySchema ? " (a run-cache case entry)"
+                                      : schema == kResultSchema  ? " (a study result file)"
+                                                                 : ""));
+  const std::string version =
+      f.has_attribute("schema_version") ? f.read_string_attribute("schema_version") : "";
+  if (version.rfind("1.", 0) != 0)
+    throw ResultFileError(
+        fmt::format("{}: schema_version '{}' is not supported (this build reads 1.x, writes {})",
+                    f.file_name(), version, kSchemaVersion));
+}
+
+void read_root(const h5::File& f, ResultFile& rf) {
+  rf.software_version = f.read_string_attribute("software_version");
+  rf.git_commit = f.read_string_attribute("git_commit");
+  rf.created_utc = f.read_string_attribute("created_utc");
+  rf.command_line = f.read_string_attribute("command_line");
+  rf.complete = f.read_int_attribute("complete") != 0;
+  if (f.has_attribute("study_name")) rf.study_name = f.read_string_attribute("study_name");
+  rf.study_yaml = f.open_group("provenance").open_dataset("study_yaml").read_string();
+}
+
+void read_cases(const h5::File& f, ResultFile& rf) {
+  Group study = f.open_group("study");
+  rf.swept_keys = study.read_strings_attribute("swept_keys");
+  const auto ids = study.open_dataset("case_id").read_strings();
+  const auto n_cases = static_cast<std::size_t>(f.read_int_attribute("n_cases"));
+  if (ids.size() != n_cases)
+    study.fail(fmt::format("{} case ids, but n_cases = {}", ids.size(), n_cases));
+  std::vector<std::vector<std::string>> values;
+  for (const auto& key : rf.swept_keys) values.push_back(read_parameter(study, key, ids.size()));
+  Group cases = f.open_group("cases");
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    ResultCase c = read_case_group(cases.open_group(group_name(ids[i])));
+    if (c.id != ids[i]) cases.fail(fmt::format("case '{}' has id attribute '{}'", ids[i], c.id));
+    for (std::size_t k = 0; k < rf.swept_keys.size(); ++k)
+      c.parameters.emplace_back(rf.swept_keys[k], values[k][i]);
+    rf.cases.push_back(std::move(c));
+  }
+  rf.study_cases =
+      f.has_attribute("study_cases") ? static_cast<int>(f.read_int_attribute("study_cases")) : 0;
+}
+
+// ------------------------------------------------------------------ atomic files
+
+void sync_path(const std::string& path, int flags, bool required) {
+  const int fd = ::open(path.c_str(), flags);
+  const bool ok = fd >= 0 && ::fsync(fd) == 0;
+  const int error = errno;
+  if (fd >= 0) ::close(fd);
+  if (!ok && required)
+    throw IoError(fmt::format("cannot fsync '{}': {}", path, std::strerror(error)));
+}
+
+// Write through `body` to "<path>.tmp.<pid>", fsync, rename over `path`: a crash never leaves a
+// truncated file under the final name.
+void atomic_write(const std::string& path, const std::function<void(const h5::File&)>& body) {
+  const std::string tmp = fmt::format("{}.tmp.{}", path, ::getpid());
+  try {
+    {
+      h5::File f = h5::File::create(tmp);
+      body(f);
+      f.close();
+    }
+    sync_path(tmp, O_RDONLY, true);
+    if (std::rename(tmp.c_str(), path.c_str()) != 0)
+      throw IoError(fmt::format("cannot rename '{}' to '{}': {}", tmp, path, std::strerror(errno)));
+    auto dir = std::filesystem::path(path).parent_path();
+    sync_path(dir.empty() ? "." : dir.string(), O_RDONLY | O_DIRECTORY, false);  // best effort
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw;
+  }
+}
+
+// Run a reader; any failure becomes a ResultFileError carrying the full message.
+template <class F>
+auto reading(const std::string& path, F&& f) {
+  try {
+    return f();
+  } catch (const ResultFileError&) {
+    throw;
+  } catch (const std::exception& e) {
+    const std::string text = describe(e);
+    throw ResultFileError(text.rfind(path, 0) == 0 ? text : path + ": " + text);
+  }
+}
+
+}  // namespace
+
+void write_result_file(const std::string& path, const ResultFile& file) {
+  const auto cases = ordered_cases(file);
+  atomic_write(path, [&](const h5::File& f) {
+    write_provenance(f, file, cases);
+    set_units(f.create_group("provenance").write_string("study_yaml", file.study_yaml), "");
+    write_study(f, file, cases);
+    Group group = f.create_group("cases");
+    for (const auto* c : cases) write_case_group(group, *c);
+  });
+}
+
+ResultFile read_result_file(const std::string& path) {
+  return reading(path, [&] {
+    h5::File f = h5::File::open(path);
+    check_schema(f, kResultSchema);
+    ResultFile rf;
+    read_root(f, rf);
+    read_cases(f, rf);
+    return rf;
+  });
+}
+
+void write_case_entry(const std::string& path, const ResultCase& c) {
+  check_case(c, nullptr);
+  const std::string checksum = "sha256:" + case_checksum(c);
+  atomic_write(path, [&](const h5::File& f) {
+    f.write_attribute("schema", kCaseEntrySchema);
+    f.write_attribute("schema_version", kSchemaVersion);
+    f.write_attribute("software_version", software_version());
+    f.write_attribute("git_commit", git_commit());
+    f.write_attribute("checksum", checksum);
+    std::vector<std::string> keys, values;
+    for (const auto& [k, v] : c.parameters) {
+      keys.push_back(k);
+      values.push_back(v);
+    }
+    Group p = f.create_group("parameters");
+    set_units(p.write_strings("keys", keys), "");
+    set_units(p.write_strings("values", values), "");
+    write_case_group(f.create_group("cases"), c);
+  });
+}
+
+ResultCase read_case_entry(const std::string& path) {
+  return reading(path, [&] {
+    h5::File f = h5::File::open(path);
+    check_schema(f, kCaseEntrySchema);
+    Group p = f.open_group("parameters");
+    const auto keys = p.open_dataset("keys").read_strings();
+    const auto values = p.open_dataset("values").read_strings();
+    if (keys.size() != values.size()) p.fail("keys and values differ in length");
+    Group cases = f.open_group("cases");
+    const auto names = cases.member_names();
+    if (names.size() != 1) cases.fail(fmt::format("expected one case, found {}", names.size()));
+    ResultCase c = read_case_group(cases.open_group(names.front()));
+    for (std::size_t k = 0; k < keys.size(); ++k) c.parameters.emplace_back(keys[k], values[k]);
+    const std::string stored = f.read_string_attribute("checksum");
+    const std::string actual = "sha256:" + case_checksum(c);
+    if (stored != actual)
+      throw ResultFileError(fmt::format(
+          "{}: corrupted case entry: checksum {} stored, content has {}", path, stored, actual));
+    return c;
+  });
+}
+
+std::string utc_now() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return text;
+}
+
+std::optional<double> plain_number(const std::string& yaml_text) {
+  static const std::regex number(R"([+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?)");
+  if (!std::regex_match(yaml_text, number)) return std::nullopt;
+  return std::strtod(yaml_text.c_str(), nullptr);
+}
+
+}  // namespace ccflutter::io

@@ -1,0 +1,134 @@
+#include "ccflutter/io/summary.hpp"
+
+#include <fmt/format.h>
+
+namespace ccflutter::io {
+
+namespace {
+
+using nlohmann::json;
+using stability::CaseStatus;
+
+json parameters_json(const ResultCase& c) {
+  json p = json::object();
+  for (const auto& [key, text] : c.parameters) {
+    if (auto x = plain_number(text))
+      p[key] = *x;
+    else
+      p[key] = text;
+  }
+  return p;
+}
+
+json crossings_json(const stability::CaseResult& r) {
+  json out = json::array();
+  for (const auto& x : r.crossings) {
+    json j = {{"mode", x.mode},         {"kind", stability::to_string(x.kind)},
+              {"velocity", x.velocity}, {"frequency", x.frequency},
+              {"mach", x.mach},         {"damping_threshold", x.damping_threshold}};
+    if (x.at_sweep_start) j["at_sweep_start"] = true;  // DESIGN §3: present only when true
+    out.push_back(j);
+  }
+  return out;
+}
+
+json case_json(const ResultCase& c) {
+  const auto& r = c.result;
+  json modes = json::array();
+  for (std::size_t j = 0; j < r.mode_label.size(); ++j)
+    modes.push_back({{"label", r.mode_label[j]},
+                     {"natural_frequency",
+                      j < r.natural_frequency.size() ? json(r.natural_frequency[j]) : json()}});
+  json min_damping = json::array();
+  for (const auto& m : r.min_damping)
+    min_damping.push_back({{"mode", m.mode},
+                           {"damping", m.damping},
+                           {"velocity", m.velocity},
+                           {"required_structural_damping", m.required_structural_damping}});
+  json j = {{"id", c.id},
+            {"index", c.index},
+            {"key", c.key},
+            {"status", stability::to_string(r.status)},
+            {"parameters", parameters_json(c)},
+            {"units", {{"velocity", unit_names(r.units).velocity}, {"frequency", "rad/s"}}},
+            {"modes", modes},
+            {"crossings", crossings_json(r)},
+            {"min_damping", min_damping}};
+  if (r.status == CaseStatus::Failed) j["message"] = r.message;
+  return j;
+}
+
+std::string header_line(const ResultCase& c) {
+  std::string line =
+      fmt::format("case {} '{}': {}", c.index, c.id, stability::to_string(c.result.status));
+  for (const auto& [key, text] : c.parameters) line += fmt::format("  {}={}", key, text);
+  return line + fmt::format("  (units {})\n", to_string(c.result.units));
+}
+
+std::string modes_text(const stability::CaseResult& r) {
+  if (r.mode_label.empty()) return "";
+  std::string out = "  modes (natural frequency [rad/s]):";
+  for (std::size_t j = 0; j < r.mode_label.size(); ++j)
+    out += fmt::format(" {} {:.4g}", r.mode_label[j],
+                       j < r.natural_frequency.size() ? r.natural_frequency[j] : 0.0);
+  return out + "\n";
+}
+
+std::string crossings_text(const stability::CaseResult& r, const std::string& v) {
+  if (r.crossings.empty()) return "  crossings: none\n";
+  std::string out =
+      fmt::format("  crossings\n    {:<6} {:<20} {:>16} {:>17} {:>8} {:>10}\n", "mode", "kind",
+                  "velocity [" + v + "]", "frequency [rad/s]", "mach", "threshold");
+  bool at_start = false;
+  for (const auto& x : r.crossings) {
+    // velocities to 7 digits: crossings are refined to 1e-6 relative; + 0.0 shows -0 as 0
+    out += fmt::format("    {:<6} {:<20} {:>15.7g}{} {:>17.6g} {:>8.4f} {:>10.4g}\n", x.mode,
+                       stability::to_string(x.kind), x.velocity, x.at_sweep_start ? "*" : " ",
+                       x.frequency, x.mach, x.damping_threshold + 0.0);
+    at_start = at_start || x.at_sweep_start;
+  }
+  if (at_start) out += "    * unstable at the first airspeed of the sweep\n";
+  return out;
+}
+
+std::string min_damping_text(const stability::CaseResult& r, const std::string& v) {
+  if (r.min_damping.empty()) return "";
+  std::string out = fmt::format("  least damping\n    {:<6} {:>12} {:>16} {:>21}\n", "mode",
+                                "zeta min", "velocity [" + v + "]", "required zeta_s");
+  for (const auto& m : r.min_damping)
+    out += fmt::format("    {:<6} {:>12.5g} {:>16.7g} {:>21.5g}\n", m.mode, m.damping, m.velocity,
+                       m.required_structural_damping + 0.0);
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json summary_json(const ResultFile& file) {
+  json cases = json::array();
+  for (const auto& c : file.cases) cases.push_back(case_json(c));
+  return {{"schema", "ccflutter-summary"},
+          {"version", 1},
+          {"study", file.study_name},
+          {"complete", file.complete},
+          {"cases", cases}};
+}
+
+std::string summary_text(const ResultFile& file) {
+  std::string out =
+      fmt::format("study '{}': {} case(s){}; ccflutter {} ({}), created {}\n", file.study_name,
+                  file.cases.size(), file.complete ? "" : " (INCOMPLETE)", file.software_version,
+                  file.git_commit, file.created_utc);
+  for (const auto& c : file.cases) {
+    const auto& r = c.result;
+    out += "\n" + header_line(c);
+    if (r.status == CaseStatus::Failed) out += "  failed: " + r.message + "\n";
+    const std::string v = unit_names(r.units).velocity;
+    out += modes_text(r);
+    if (r.status == CaseStatus::Ok || !r.crossings.empty()) out += crossings_text(r, v);
+    out += min_damping_text(r, v);
+    for (const auto& note : r.notes) out += "  note: " + note + "\n";
+  }
+  return out;
+}
+
+}  // namespace ccflutter::io
