@@ -60,7 +60,7 @@ struct FlutterCrossings {
     c.velocity = v;
     c.frequency = std::abs(root.imag());
     c.mach = v / speed_of_sound;
-    c.damping_threshold = -zeta_s;
+    c.damping_threshold = 0.0 - zeta_s;  // +0 for zeta_s = 0
     c.at_sweep_start = at_start;
     out.push_back(c);
   }

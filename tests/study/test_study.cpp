@@ -122,7 +122,7 @@ TEST_CASE("the example studies validate", "[study]") {
   }
 }
 
-TEST_CASE("--set applies to every case after the study's set and sweep", "[study]") {
+TEST_CASE("command-line --set applies to every case after the study's set and sweep", "[study]") {
   const Study s = load_study(study_file("sweep24.yaml"), {"wing.chord=4", "wing.elements=8"});
   REQUIRE(s.cases.size() == 24);
   for (const auto& c : s.cases) {

@@ -1,0 +1,215 @@
+// ccflutter run: a config (one case) or a study, through the cache, into one HDF5 result file.
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <regex>
+
+#include <fmt/format.h>
+
+#include "commands.hpp"
+#include "ccflutter/study/runner.hpp"
+
+namespace ccflutter::cli {
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+void install_signal_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+struct RunArgs {
+  std::string file, output, shard, cache = "results/.cache", depfile;
+  std::vector<std::string> sets;
+  int threads = 0;
+  bool force = false, dry_run = false, quiet = false, verbose = false, no_cache = false;
+};
+
+/// Progress on stderr: one updating line on a terminal, a plain line every few seconds otherwise.
+class Progress {
+ public:
+  Progress(bool quiet, bool verbose) : quiet_(quiet), verbose_(verbose), tty_(::isatty(2)) {}
+
+  void started(int total, int to_run) {
+    total_ = total;
+    to_run_ = to_run;
+    cached_ = total - to_run;
+    start_ = last_ = std::chrono::steady_clock::now();
+    if (!quiet_)
+      std::cerr << fmt::format("{} cases: {} to run, {} cached\n", total, to_run, cached_);
+  }
+
+  void finished(const study::PlannedCase& p, const stability::CaseResult& r, double seconds) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++done_;
+    if (r.status != stability::CaseStatus::Ok) ++failed_;
+    if (quiet_) return;
+    if (verbose_ || r.status != stability::CaseStatus::Ok) {
+      clear_line();
+      std::cerr << fmt::format("case {} {}: {} in {:.2f} s{}\n", p.index, p.id,
+                               stability::to_string(r.status), seconds,
+                               r.message.empty() ? "" : " (" + r.message + ")");
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (tty_ || std::chrono::duration<double>(now - last_).count() >= 5.0 || done_ == to_run_) {
+      last_ = now;
+      line(now);
+    }
+  }
+
+  void warning(const std::string& text) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    clear_line();
+    std::cerr << "warning: " << text << '\n';
+  }
+
+  void end() {
+    if (tty_ && !quiet_ && drawn_) std::cerr << '\n';
+  }
+
+ private:
+  void clear_line() {
+    if (tty_ && drawn_) std::cerr << "\r\033[K";
+  }
+
+  void line(std::chrono::steady_clock::time_point now) {
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const double eta = done_ > 0 ? elapsed / done_ * (to_run_ - done_) : 0.0;
+    const int percent = to_run_ > 0 ? 100 * done_ / to_run_ : 100;
+    const std::string text = fmt::format("[{}/{}] {}%, ETA {:.0f} s, failed {}", done_, to_run_,
+                                         percent, eta, failed_);
+    if (tty_) {
+      std::cerr << "\r\033[K" << text << std::flush;
+      drawn_ = true;
+    } else {
+      std::cerr << text << '\n';
+    }
+  }
+
+  bool quiet_, verbose_, tty_;
+  bool drawn_ = false;
+  int total_ = 0, to_run_ = 0, cached_ = 0, done_ = 0, failed_ = 0;
+  std::chrono::steady_clock::time_point start_, last_;
+  std::mutex mutex_;
+};
+
+void parse_shard(const std::string& text, study::RunOptions& o) {
+  std::smatch m;
+  if (!std::regex_match(text, m, std::regex(R"((\d+)/(\d+))")))
+    throw InputError(Diagnostic{"", 0, 0, "--shard", fmt::format("'{}' must be I/N", text)});
+  o.shard_index = std::stoi(m[1]);
+  o.shard_count = std::stoi(m[2]);
+  if (o.shard_count < 1 || o.shard_index >= o.shard_count)
+    throw InputError(Diagnostic{"", 0, 0, "--shard",
+                                fmt::format("'{}': need 0 <= I < N (case i runs on shard i mod N)", text)});
+}
+
+void write_depfile(const std::string& path, const std::string& output,
+                   const study::LoadedStudy& s) {
+  std::vector<std::string> inputs = s.study.input_files;
+  for (const auto& c : s.configs) inputs.insert(inputs.end(), c.referenced_files.begin(), c.referenced_files.end());
+  std::sort(inputs.begin(), inputs.end());
+  inputs.erase(std::unique(inputs.begin(), inputs.end()), inputs.end());
+  std::ofstream out(path);
+  out << output << ":";
+  for (const auto& f : inputs) out << " \\\n  " << f;
+  out << "\n";
+  for (const auto& f : inputs) out << f << ":\n";  // a deleted input does not break make
+}
+
+int run(const RunArgs& a, const std::string& command_line) {
+  study::InputCache cache;
+  const auto loaded = study::load_and_validate(a.file, a.sets, cache);
+  study::RunOptions o;
+  o.threads = a.threads;
+  o.force = a.force;
+  o.cache_dir = a.no_cache ? "" : a.cache;
+  o.output = a.output.empty() ? "results/" + loaded.study.name + ".h5" : a.output;
+  o.command_line = command_line;
+  if (!a.shard.empty()) parse_shard(a.shard, o);
+  const auto plan = study::plan_study(loaded, o, cache);
+
+  if (a.dry_run) {
+    int to_run = 0;
+    for (const auto& p : plan) {
+      std::cout << fmt::format("{} {} {} {}\n", p.index, p.id, p.key, study::to_string(p.source));
+      to_run += p.run;
+    }
+    std::cout << fmt::format("{} cases: {} to run, {} cached\n", plan.size(), to_run,
+                             plan.size() - to_run);
+    return kOk;
+  }
+  if (!a.depfile.empty()) write_depfile(a.depfile, o.output, loaded);
+
+  install_signal_handlers();
+  Progress progress(a.quiet, a.verbose);
+  study::RunObserver observer;
+  observer.started = [&](int total, int to_run) { progress.started(total, to_run); };
+  observer.finished = [&](const study::PlannedCase& p, const stability::CaseResult& r, double s) {
+    progress.finished(p, r, s);
+  };
+  observer.warning = [&](const std::string& w) { progress.warning(w); };
+  const auto report = study::run_study(loaded, plan, o, g_stop, observer);
+  progress.end();
+  if (!a.quiet)
+    std::cerr << fmt::format("{} cases: {} computed, {} cached, {} failed{} -> {}\n", report.cases,
+                             report.computed, report.cached, report.failed,
+                             report.interrupted ? ", INTERRUPTED (complete=false)" : "", o.output);
+  if (report.interrupted) return kInterrupted;
+  return report.failed > 0 ? kCasesFailed : kOk;
+}
+
+std::string joined_command_line(CLI::App& app) {
+  (void)app;
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);
+  std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (auto& ch : all)
+    if (ch == '\0') ch = ' ';
+  while (!all.empty() && all.back() == ' ') all.pop_back();
+  return all;
+}
+
+Command add_run(CLI::App& app) {
+  auto* sub = app.add_subcommand(
+      "run", "Run a config (one case) or a study: root loci, crossings and damping into HDF5");
+  auto a = std::make_shared<RunArgs>();
+  sub->add_option("STUDY", a->file, "aircraft config or study YAML")->required();
+  sub->add_option("-o,--output", a->output, "result file (default results/<study>.h5)");
+  sub->add_option("-j,--threads", a->threads, "worker threads (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_flag("--force", a->force, "recompute cached cases");
+  sub->add_flag("--dry-run", a->dry_run,
+                "print 'INDEX ID KEY NEW|CACHED|CHANGED' per case and the totals, run nothing");
+  sub->add_option("--shard", a->shard, "I/N: run only cases with index mod N == I (join with merge)");
+  sub->add_option("--cache", a->cache, "cache folder, one file per case key")
+      ->capture_default_str();
+  sub->add_flag("--no-cache", a->no_cache, "neither read nor write the cache");
+  sub->add_option("--set", a->sets, "override key.path=value (a YAML value) in every case");
+  sub->add_option("--depfile", a->depfile, "write a make dependency file of the inputs");
+  sub->add_flag("-q,--quiet", a->quiet, "no progress output");
+  sub->add_flag("-v,--verbose", a->verbose, "a line per finished case");
+  sub->footer(
+      "Exit codes: 0 ok, 1 some cases failed (file written, cases marked), 2 invalid input,\n"
+      "3 internal or I/O error, 130 interrupted (completed cases kept in the cache and in the\n"
+      "output file, marked complete=false).");
+  return {sub, [a, &app] { return run(*a, joined_command_line(app)); }};
+}
+
+}  // namespace
+
+const bool registered = register_command(20, add_run);
+
+}  // namespace ccflutter::cli

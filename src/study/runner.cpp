@@ -1,0 +1,264 @@
+#include "ccflutter/study/runner.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <future>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include <fmt/format.h>
+#include <tbb/concurrent_queue.h>
+#include <tbb/info.h>
+#include <tbb/task_arena.h>
+#include <tbb/task_group.h>
+
+#include "ccflutter/stability/analysis.hpp"
+#include "ccflutter/study/case_key.hpp"
+
+namespace ccflutter::study {
+
+namespace fs = std::filesystem;
+
+const char* to_string(CaseSource s) {
+  switch (s) {
+    case CaseSource::New: return "NEW";
+    case CaseSource::Cached: return "CACHED";
+    case CaseSource::Changed: return "CHANGED";
+  }
+  return "?";
+}
+
+std::string cache_entry_path(const std::string& cache_dir, const std::string& key) {
+  return (fs::path(cache_dir) / (key + ".h5")).string();
+}
+
+namespace {
+
+// ---- the id -> key manifest of a study, to tell CHANGED from NEW ------------------------------
+
+std::string manifest_path(const std::string& cache_dir, const std::string& study) {
+  return (fs::path(cache_dir) / "manifests" / (study + ".tsv")).string();
+}
+
+std::map<std::string, std::string> read_manifest(const std::string& path) {
+  std::map<std::string, std::string> ids;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto tab = line.find('\t');
+    if (tab != std::string::npos) ids[line.substr(0, tab)] = line.substr(tab + 1);
+  }
+  return ids;
+}
+
+void write_manifest(const std::string& path, const std::map<std::string, std::string>& ids) {
+  fs::create_directories(fs::path(path).parent_path());
+  const std::string tmp = fmt::format("{}.tmp.{}", path, ::getpid());
+  {
+    std::ofstream out(tmp);
+    for (const auto& [id, key] : ids) out << id << '\t' << key << '\n';
+    if (!out) throw IoError(fmt::format("cannot write '{}'", tmp));
+  }
+  fs::rename(tmp, path);
+}
+
+std::string yaml_text(const Value& v) { return v.is_scalar() ? v.text() : canonical(v); }
+
+// ---- structural models shared between cases (DESIGN §1) -------------------------------------
+
+class StructureCache {
+ public:
+  std::shared_ptr<const stability::StructuralCase> get(const stability::CaseDefinition& c) {
+    const std::string key = stability::structural_key(c);
+    std::shared_future<std::shared_ptr<const stability::StructuralCase>> future;
+    std::promise<std::shared_ptr<const stability::StructuralCase>> promise;
+    bool build = false;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      auto it = models_.find(key);
+      if (it == models_.end()) {
+        future = promise.get_future().share();
+        models_.emplace(key, future);
+        build = true;
+      } else {
+        future = it->second;
+      }
+    }
+    if (build) {
+      try {
+        promise.set_value(std::make_shared<const stability::StructuralCase>(stability::build_structure(c)));
+      } catch (...) {
+        promise.set_exception(std::current_exception());
+      }
+    }
+    return future.get();  // rethrows a failed build in every case that needs it
+  }
+
+ private:
+  std::mutex mutex_;
+  std::map<std::string, std::shared_future<std::shared_ptr<const stability::StructuralCase>>> models_;
+};
+
+stability::CaseResult compute(const stability::CaseDefinition& c, StructureCache& structures) {
+  try {
+    return stability::analyse_case(c, structures.get(c));
+  } catch (const std::exception& e) {
+    stability::CaseResult r;
+    r.units = c.units;
+    r.status = stability::CaseStatus::Failed;
+    r.message = describe(e);
+    return r;
+  }
+}
+
+struct Done {
+  std::size_t slot;  // position in the plan
+  stability::CaseResult result;
+  double seconds;
+};
+
+}  // namespace
+
+io::ResultCase make_result_case(const StudyCase& c, const std::string& key,
+                                stability::CaseResult result) {
+  io::ResultCase out;
+  out.index = c.index;
+  out.id = c.id;
+  out.key = key;
+  out.resolved_yaml = to_yaml(c.tree);
+  for (const auto& [name, value] : c.parameters) out.parameters.emplace_back(name, yaml_text(value));
+  out.result = std::move(result);
+  return out;
+}
+
+std::vector<PlannedCase> plan_study(const LoadedStudy& study, const RunOptions& options,
+                                    InputCache& cache) {
+  const auto ids = options.cache_dir.empty()
+                       ? std::map<std::string, std::string>{}
+                       : read_manifest(manifest_path(options.cache_dir, study.study.name));
+  std::vector<PlannedCase> plan;
+  for (const auto& c : study.study.cases) {
+    if (c.index % options.shard_count != options.shard_index) continue;
+    PlannedCase p{c.index, c.id, case_key(c.tree, cache), CaseSource::New, true};
+    if (!options.cache_dir.empty() && fs::exists(cache_entry_path(options.cache_dir, p.key))) {
+      p.source = CaseSource::Cached;
+    } else {
+      const auto it = ids.find(c.id);
+      if (it != ids.end() && it->second != p.key) p.source = CaseSource::Changed;
+    }
+    p.run = options.force || p.source != CaseSource::Cached;
+    plan.push_back(p);
+  }
+  return plan;
+}
+
+RunReport run_study(const LoadedStudy& study, const std::vector<PlannedCase>& plan,
+                    const RunOptions& options, const std::atomic<bool>& stop,
+                    const RunObserver& observer) {
+  RunReport report;
+  report.cases = static_cast<int>(plan.size());
+  std::vector<std::optional<io::ResultCase>> results(plan.size());
+  std::vector<std::size_t> to_run;
+
+  // Cached cases first (HDF5 is read and written by this thread only).
+  for (std::size_t i = 0; i < plan.size(); ++i) {
+    const auto& p = plan[i];
+    if (p.run) {
+      to_run.push_back(i);
+      continue;
+    }
+    try {
+      io::ResultCase entry = io::read_case_entry(cache_entry_path(options.cache_dir, p.key));
+      results[i] = make_result_case(study.study.cases[p.index], p.key, std::move(entry.result));
+      ++report.cached;
+    } catch (const std::exception& e) {
+      observer.warning(fmt::format("cache entry of case {} ({}) is unreadable, recomputing: {}",
+                                   p.id, p.key.substr(0, 12), describe(e)));
+      to_run.push_back(i);
+    }
+  }
+  observer.started(report.cases, static_cast<int>(to_run.size()));
+
+  const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+  StructureCache structures;
+  tbb::concurrent_bounded_queue<Done> queue;
+  std::atomic<std::size_t> next{0};
+  std::thread workers([&] {
+    tbb::task_arena arena(threads);
+    arena.execute([&] {
+      tbb::task_group group;
+      for (int t = 0; t < threads; ++t)
+        group.run([&] {
+          for (;;) {
+            if (stop.load()) return;
+            const std::size_t k = next.fetch_add(1);
+            if (k >= to_run.size()) return;
+            const std::size_t slot = to_run[k];
+            const auto start = std::chrono::steady_clock::now();
+            auto result = compute(study.configs[plan[slot].index].definition, structures);
+            const double seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            queue.push(Done{slot, std::move(result), seconds});
+          }
+        });
+      group.wait();
+    });
+    queue.push(Done{plan.size(), {}, 0.0});  // end marker
+  });
+
+  // The single writer: cache entries as results arrive.
+  if (!options.cache_dir.empty()) fs::create_directories(options.cache_dir);
+  for (;;) {
+    Done done;
+    queue.pop(done);
+    if (done.slot == plan.size()) break;
+    const auto& p = plan[done.slot];
+    const bool ok = done.result.status == stability::CaseStatus::Ok;
+    results[done.slot] = make_result_case(study.study.cases[p.index], p.key, std::move(done.result));
+    if (ok && !options.cache_dir.empty()) {
+      try {
+        io::write_case_entry(cache_entry_path(options.cache_dir, p.key), *results[done.slot]);
+      } catch (const std::exception& e) {
+        observer.warning(fmt::format("cannot cache case {}: {}", p.id, describe(e)));
+      }
+    }
+    ++report.computed;
+    if (!ok) ++report.failed;
+    observer.finished(p, results[done.slot]->result, done.seconds);
+  }
+  workers.join();
+
+  io::ResultFile file;
+  file.study_name = study.study.name;
+  file.study_yaml = study.study.source_text;
+  file.command_line = options.command_line;
+  file.swept_keys = study.study.swept_keys;
+  file.study_cases = static_cast<int>(study.study.cases.size());
+  file.complete = true;
+  for (auto& r : results) {
+    if (r) file.cases.push_back(std::move(*r));
+    else file.complete = false;
+  }
+  report.interrupted = !file.complete;
+  if (!options.output.empty()) {
+    if (fs::path(options.output).has_parent_path())
+      fs::create_directories(fs::path(options.output).parent_path());
+    io::write_result_file(options.output, file);
+  }
+  if (!options.cache_dir.empty()) {
+    const std::string path = manifest_path(options.cache_dir, study.study.name);
+    auto ids = read_manifest(path);
+    for (const auto& c : file.cases)
+      if (c.result.status == stability::CaseStatus::Ok) ids[c.id] = c.key;
+    write_manifest(path, ids);
+  }
+  return report;
+}
+
+}  // namespace ccflutter::study
