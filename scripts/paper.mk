@@ -1,15 +1,32 @@
-# make paper: every study in studies/ -> results/<study>.h5, plots, results/REPORT.md.
+# make paper: every study in studies/ -> results/<study>.h5, plots in results/plots/, and
+# results/REPORT.md generated from the HDF5 files alone. Incremental: a study reruns only when
+# its YAML, a base it reads, a table it references or the executable changed (depfiles written by
+# `ccflutter run --depfile`); inside a run the case cache recomputes only changed cases.
 # Called by the top-level Makefile with CCFLUTTER and PYTHON set.
 CCFLUTTER ?= build/ccflutter
 PYTHON ?= /usr/bin/python3
 STUDIES := $(wildcard studies/*.yaml)
+RESULTS := $(patsubst studies/%.yaml,results/%.h5,$(STUDIES))
+DEPDIR := results/.deps
 
 .PHONY: all
-all:
-ifeq ($(STUDIES),)
-	@echo "make paper: no studies in studies/ yet; what exists now:"
-	@$(CCFLUTTER) modes configs/baseline.yaml
-	@echo "make paper: the paper studies, plots and REPORT.md arrive with the studies (issue 6)."
-else
-	@echo "make paper: $(words $(STUDIES)) studies"
-endif
+all: results/REPORT.md
+	@echo "make paper: $(words $(RESULTS)) result files, plots in results/plots/, report in results/REPORT.md"
+
+# Exit code 1 means some cases failed: the file is written with them marked, and the report
+# shows them; anything else (invalid input, I/O) stops make.
+results/%.h5: studies/%.yaml $(CCFLUTTER)
+	@mkdir -p $(DEPDIR)
+	@echo "run $<"
+	@$(CCFLUTTER) run $< -o $@ -q --depfile $(DEPDIR)/$*.d; rc=$$?; \
+	  if [ $$rc -ne 0 ] && [ $$rc -ne 1 ]; then exit $$rc; fi
+
+results/plots/.stamp: $(RESULTS) scripts/plot_study.py
+	@mkdir -p results/plots
+	@$(PYTHON) scripts/plot_study.py $(RESULTS) -o results/plots > results/plots/index.txt
+	@touch $@
+
+results/REPORT.md: $(RESULTS) results/plots/.stamp scripts/make_report.py
+	@$(PYTHON) scripts/make_report.py --results results --plots results/plots -o $@
+
+-include $(wildcard $(DEPDIR)/*.d)
