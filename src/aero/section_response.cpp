@@ -71,8 +71,7 @@ Eigen::Matrix2cd transfer(const SectionStateSpace& ss, const Eigen::Matrix<doubl
 }
 
 void check_diagonal(const Eigen::MatrixXd& A) {
-  const Eigen::MatrixXd off = A - Eigen::MatrixXd(A.diagonal().asDiagonal());
-  if (off.cwiseAbs().maxCoeff() > 0.0) {
+  if (!A.isDiagonal(0.0)) {  // (a model without states, 0 x 0, is diagonal)
     throw Error("section step response: the state matrix is not diagonal");
   }
 }

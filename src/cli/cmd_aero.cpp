@@ -226,21 +226,6 @@ void print_text(const AeroInputs& in, const std::vector<aero::SectionResponse>& 
   }
 }
 
-/// Step responses of the quasi-steady model: without lag states they are constant in s and equal
-/// to H(0) (the apparent mass at k = 0 leaves only its -(pi/8) q couple, the same term that
-/// section_step_response keeps). Computed here because aero::section_step_response crashes for
-/// a model with no states (its diagonal check takes maxCoeff() of a 0 x 0 matrix).
-std::vector<aero::SectionStep> quasi_steady_steps(const AeroInputs& in) {
-  const auto h0 = aero::section_frequency_response(in.model, in.airfoil, in.mach, {0.0},
-                                                   in.coefficients)
-                      .front();
-  std::vector<aero::SectionStep> steps;
-  for (const double s : in.s) {
-    steps.push_back({s, h0.CL_alpha.real(), h0.CL_q.real(), h0.CM_alpha.real(), h0.CM_q.real()});
-  }
-  return steps;
-}
-
 int run_aero(const AeroArgs& args) {
   const AeroInputs in = validate(args);
   std::vector<aero::SectionResponse> responses;
@@ -248,13 +233,8 @@ int run_aero(const AeroArgs& args) {
   try {
     responses =
         aero::section_frequency_response(in.model, in.airfoil, in.mach, in.k, in.coefficients);
-    if (in.s.empty()) {
-      // no step responses asked for
-    } else if (in.model == aero::AeroModel::QuasiSteady) {
-      steps = quasi_steady_steps(in);
-    } else {
+    if (!in.s.empty())
       steps = aero::section_step_response(in.model, in.airfoil, in.mach, in.s, in.coefficients);
-    }
   } catch (const InputError&) {
     throw;
   } catch (const Error& e) {

@@ -757,7 +757,12 @@ std::shared_ptr<const aero::AirfoilTable> parse_airfoil_table(const Value& tree,
   }
   r.finish();
   if (d.list().size() == before)
-    for (const auto& problem : t->problems()) d.error(tree.location(), "", problem);
+    for (const auto& problem : t->problems()) {
+      // Problems name their grid or column first ("mach grid is not ..."): point at it.
+      const std::string key = problem.substr(0, problem.find(' '));
+      const Value* at = tree.find(key);
+      d.error(at ? at->location() : tree.location(), at ? key : "", problem);
+    }
   return d.list().size() == before ? t : nullptr;
 }
 

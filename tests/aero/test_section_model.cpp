@@ -243,3 +243,20 @@ TEST_CASE("Compressible model at M = 0.05 is near Theodorsen for C_L/alpha at k 
   INFO("relative difference " << err);
   CHECK(err < 0.08);
 }
+
+TEST_CASE("quasi-steady step responses (a model without states) equal its steady values",
+          "[aero]") {
+  using namespace ccflutter::aero;
+  SectionAirfoil airfoil;
+  airfoil.lift_slope = 6.0;
+  airfoil.moment_slope = 0.3;
+  const auto steps = section_step_response(AeroModel::QuasiSteady, airfoil, 0.3, {0.0, 1.0, 50.0});
+  const auto h0 = section_frequency_response(AeroModel::QuasiSteady, airfoil, 0.3, {0.0}).front();
+  REQUIRE(steps.size() == 3);
+  for (const auto& s : steps) {
+    CHECK(s.CL_alpha == Approx(h0.CL_alpha.real()));
+    CHECK(s.CL_q == Approx(h0.CL_q.real()));
+    CHECK(s.CM_q == Approx(h0.CM_q.real()));
+  }
+  CHECK(steps[1].CL_alpha == Approx(6.0));
+}
