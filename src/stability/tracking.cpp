@@ -21,7 +21,7 @@ double damping_ratio(std::complex<double> p) {
 }
 
 ModeTracker::ModeTracker(TrackingOptions options, double frequency_scale)
-    : options_(options), scale_floor_(1e-6 * std::max(frequency_scale, 1e-9)) {}
+    : options_(options), scale_floor_(1e-3 * std::max(frequency_scale, 1e-9)) {}
 
 double ModeTracker::cost(const TrackedRoot& predicted, const Candidate& c) const {
   const double scale = std::max(std::abs(predicted.p), scale_floor_);
@@ -32,53 +32,96 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // A real root farther than this (in cost) is not the partner of a split pair.
-constexpr double kPartnerCost = 1.0;
+constexpr double kPartnerCost = 2.0;
 
 }  // namespace
 
 TrackState ModeTracker::assign(const RootSet& roots, double t,
                                const std::vector<TrackedRoot>& predicted) const {
-  const int modes = static_cast<int>(predicted.size());
+  // One assignment slot per mode, two for a mode that is a split real pair (both its roots are
+  // predicted and matched, so the less stable one can be reported without losing the other).
+  struct Slot {
+    int mode;
+    TrackedRoot guess;
+  };
+  std::vector<Slot> slots;
+  for (int i = 0; i < static_cast<int>(predicted.size()); ++i) {
+    slots.push_back({i, predicted[i]});
+    if (predicted[i].has_partner)
+      slots.push_back({i, TrackedRoot{predicted[i].partner, predicted[i].partner_z, false, {}, {}, 0.0}});
+  }
   const int count = static_cast<int>(roots.candidates.size());
-  if (count < modes)
+  if (count < static_cast<int>(slots.size()))
     throw NumericalError("fewer roots than tracked modes; the state matrix lost structural roots");
-  Eigen::MatrixXd cost_matrix(modes, count);
-  for (int i = 0; i < modes; ++i)
-    for (int j = 0; j < count; ++j) cost_matrix(i, j) = cost(predicted[i], roots.candidates[j]);
-  const std::vector<int> chosen = solve_assignment(cost_matrix);
+  // A partner slot may stay empty (its pair merged back into one oscillatory root): one dummy
+  // column per partner slot, at the partner cost; other slots cannot take it.
+  std::vector<int> partner_slot;
+  for (std::size_t k = 0; k < slots.size(); ++k)
+    if (k > 0 && slots[k].mode == slots[k - 1].mode) partner_slot.push_back(static_cast<int>(k));
+  const int partners = static_cast<int>(partner_slot.size());
+  Eigen::MatrixXd cost_matrix(slots.size(), count + partners);
+  cost_matrix.rightCols(partners).setConstant(1e300);
+  for (std::size_t k = 0; k < slots.size(); ++k)
+    for (int j = 0; j < count; ++j) cost_matrix(k, j) = cost(slots[k].guess, roots.candidates[j]);
+  for (int d = 0; d < partners; ++d) cost_matrix(partner_slot[d], count + d) = kPartnerCost;
+  std::vector<int> chosen = solve_assignment(cost_matrix);
+  for (int& j : chosen)
+    if (j >= count) j = -1;  // an empty partner slot
 
   TrackState s;
   s.t = t;
   s.notes = roots.notes;
   std::vector<char> taken(count, 0);
-  for (int j : chosen) taken[j] = 1;
-  for (int i = 0; i < modes; ++i) {
-    const Candidate& c = roots.candidates[chosen[i]];
-    TrackedRoot r{c.p, c.z, false, {}, c.residual};
-    int partner = -1;
-    if (c.is_real()) {
+  for (int j : chosen)
+    if (j >= 0) taken[j] = 1;
+  for (int i = 0; i < static_cast<int>(predicted.size()); ++i) {
+    std::vector<int> mine;  // slot indices of mode i (an empty partner slot is dropped)
+    for (std::size_t k = 0; k < slots.size(); ++k)
+      if (slots[k].mode == i && chosen[k] >= 0) mine.push_back(static_cast<int>(k));
+    int slot = mine[0], partner = -1;
+    const Candidate* c = &roots.candidates[chosen[slot]];
+    if (mine.size() == 2) {
+      const Candidate* q = &roots.candidates[chosen[mine[1]]];
+      if (c->is_real() && q->is_real()) {
+        partner = chosen[mine[1]];
+        if (q->p.real() > c->p.real()) {
+          std::swap(c, q);
+          partner = chosen[mine[0]];
+          slot = mine[1];
+        }
+      } else if (!q->is_real() && c->is_real()) {  // the pair merged into an oscillatory root
+        c = q;
+        slot = mine[1];
+      }
+    } else if (c->is_real()) {
+      // Just split: the other real root of the pair is the closest free real root like it.
       double best = kPartnerCost;
       for (int j = 0; j < count; ++j)
-        if (!taken[j] && roots.candidates[j].is_real() && cost_matrix(i, j) < best) {
-          best = cost_matrix(i, j);
+        if (!taken[j] && roots.candidates[j].is_real() && cost_matrix(slot, j) < best &&
+            mac(c->z, roots.candidates[j].z) > 0.8) {
+          best = cost_matrix(slot, j);
           partner = j;
         }
-    }
-    if (partner >= 0) {
-      taken[partner] = 1;
-      const Candidate& q = roots.candidates[partner];
-      r.has_partner = true;
-      if (q.p.real() > c.p.real()) {  // report the less stable branch
-        r = TrackedRoot{q.p, q.z, true, c.p, q.residual};
-      } else {
-        r.partner = q.p;
+      if (partner >= 0) {
+        taken[partner] = 1;
+        const Candidate* q = &roots.candidates[partner];
+        if (q->p.real() > c->p.real()) {
+          partner = static_cast<int>(c - roots.candidates.data());
+          c = q;
+        }
       }
     }
+    TrackedRoot r{c->p, c->z, partner >= 0, {}, {}, c->residual};
+    if (partner >= 0) {
+      r.partner = roots.candidates[partner].p;
+      r.partner_z = roots.candidates[partner].z;
+    }
+    const int reported = static_cast<int>(c - roots.candidates.data());
     // Confidence: 1 - best / runner-up, the runner-up excluding the mode's own partner.
     double runner_up = kInf;
     for (int j = 0; j < count; ++j)
-      if (j != chosen[i] && j != partner) runner_up = std::min(runner_up, cost_matrix(i, j));
-    const double best = cost_matrix(i, chosen[i]);
+      if (j != reported && j != partner) runner_up = std::min(runner_up, cost_matrix(slot, j));
+    const double best = cost_matrix(slot, reported);
     s.confidence.push_back(runner_up == kInf || runner_up <= 0 ? 1.0
                                                                : std::max(0.0, 1.0 - best / runner_up));
     s.flagged.push_back(0);
@@ -96,6 +139,9 @@ TrackState ModeTracker::match(const RootSet& roots, double t, const TrackState& 
       std::complex<double> p = prev.roots[i].p + (prev.roots[i].p - prev2->roots[i].p) * f;
       if (p.imag() < 0) p = {p.real(), 0.0};  // candidates live in the upper half plane
       predicted[i].p = p;
+      if (prev.roots[i].has_partner && prev2->roots[i].has_partner)
+        predicted[i].partner = prev.roots[i].partner +
+                               (prev.roots[i].partner - prev2->roots[i].partner) * f;
     }
   }
   return assign(roots, t, predicted);
@@ -128,7 +174,7 @@ TrackState ModeTracker::start(const RootSet& roots, double t,
   for (const auto& [omega, index] : expected) {
     Eigen::VectorXcd e = Eigen::VectorXcd::Zero(modal_dofs);
     e(index) = 1.0;
-    predicted.push_back({{0.0, omega}, e, false, {}, 0.0});
+    predicted.push_back({{0.0, omega}, e, false, {}, {}, 0.0});
   }
   TrackState s = assign(roots, t, predicted);
   if (near_zero_modes == 0) return s;
@@ -147,13 +193,16 @@ TrackState ModeTracker::start(const RootSet& roots, double t,
     throw NumericalError("no roots left for the rigid-body modes");
   for (int k = 0; k < near_zero_modes; ++k) {
     const Candidate& c = roots.candidates[free[k]];
-    TrackedRoot r{c.p, c.z, false, {}, c.residual};
+    TrackedRoot r{c.p, c.z, false, {}, {}, c.residual};
     if (c.is_real() && k + 1 < static_cast<int>(free.size()) &&
         roots.candidates[free[k + 1]].is_real()) {
       const Candidate& q = roots.candidates[free[k + 1]];
       r.has_partner = true;
-      if (q.p.real() > c.p.real()) r = TrackedRoot{q.p, q.z, true, c.p, q.residual};
-      else r.partner = q.p;
+      if (q.p.real() > c.p.real()) r = TrackedRoot{q.p, q.z, true, c.p, c.z, q.residual};
+      else {
+        r.partner = q.p;
+        r.partner_z = q.z;
+      }
     }
     s.roots.insert(s.roots.begin() + k, r);
     s.confidence.insert(s.confidence.begin() + k, 1.0);

@@ -166,3 +166,27 @@ TEST_CASE("a huge fuselage reproduces the cantilever crossings within 0.1 %", "[
   }
   CHECK(compared >= 3);
 }
+
+TEST_CASE("a split short period reports its less stable real root", "[stability]") {
+  // Wing at the CG, no tail, high blowing, half fuselage mass: the short period starts as two
+  // real roots (one positive); the tracked SP must be the positive one, matching its
+  // divergence-type crossing, until it restabilises.
+  auto c = baseline({kHighBlowing, "tail=null", "wing.root_offset=0", "fuselage.mass=213.85"});
+  const auto r = stability::analyse_case(c);
+  REQUIRE(r.status == stability::CaseStatus::Ok);
+  const int sp = column(r, "SP");
+  CHECK(r.eigenvalue(0, sp).imag() == 0.0);
+  CHECK(r.eigenvalue(0, sp).real() > 0.0);
+  const auto onset = crossings(r, "SP", CrossingKind::DivergenceOnset);
+  REQUIRE(!onset.empty());
+  CHECK(onset[0]->at_sweep_start);
+  for (const auto& m : r.min_damping)
+    if (m.mode == "SP") CHECK(m.damping == -1.0);
+  // Until the recovery, every SP point is the unstable real root.
+  const auto recovery = crossings(r, "SP", CrossingKind::DivergenceRecovery);
+  const double until = recovery.empty() ? r.velocity.back() : recovery[0]->velocity;
+  for (int k = 0; k < static_cast<int>(r.velocity.size()) && r.velocity[k] < until; ++k) {
+    INFO("V = " << r.velocity[k] << ": " << r.eigenvalue(k, sp));
+    CHECK(r.eigenvalue(k, sp).real() > 0.0);
+  }
+}

@@ -24,6 +24,7 @@ struct TrackedRoot {
   Eigen::VectorXcd z;         ///< its modal part (unit norm)
   bool has_partner = false;   ///< a real pair from a split: the other real root below
   std::complex<double> partner;
+  Eigen::VectorXcd partner_z;  ///< modal part of the partner
   double residual = 0.0;      ///< eigen residual of the reported root
 };
 
