@@ -47,7 +47,8 @@ RootLocus::RootLocus(const AeroelasticModel& model, std::vector<double> velociti
   double t = -kContinuationDecades;
   TrackState s = tracker_.start(by_density(t), t, expected, rigid > 0 ? 1 : 0, n);
   while (t < 0) {
-    t = std::min(0.0, t + 1.0);
+    // Quarter decades: the short period grows like sqrt(density) from zero, by 1.33 a step.
+    t = std::min(0.0, t + kContinuationStep);
     s = tracker_.advance(by_density, s, nullptr, t);
   }
   s.t = v0;

@@ -82,17 +82,13 @@ TrackState ModeTracker::assign(const RootSet& roots, double t,
     const Candidate* c = &roots.candidates[chosen[slot]];
     if (mine.size() == 2) {
       const Candidate* q = &roots.candidates[chosen[mine[1]]];
-      if (c->is_real() && q->is_real()) {
-        partner = chosen[mine[1]];
-        if (q->p.real() > c->p.real()) {
-          std::swap(c, q);
-          partner = chosen[mine[0]];
-          slot = mine[1];
-        }
-      } else if (!q->is_real() && c->is_real()) {  // the pair merged into an oscillatory root
-        c = q;
+      // Report the less stable of the two; it keeps the other as partner only while both are
+      // real (an oscillatory one means that root joined another pair: the split pair is gone).
+      if (q->p.real() > c->p.real()) {
+        std::swap(c, q);
         slot = mine[1];
       }
+      if (c->is_real() && q->is_real()) partner = static_cast<int>(q - roots.candidates.data());
     } else if (c->is_real()) {
       // Just split: the other real root of the pair is the closest free real root like it.
       double best = kPartnerCost;

@@ -41,6 +41,8 @@ class RootLocus {
 };
 
 /// Decades of density continuation at the first airspeed (from 10^-kContinuationDecades).
-constexpr int kContinuationDecades = 8;
+constexpr int kContinuationDecades = 6;
+/// Step of the density continuation [decades].
+constexpr double kContinuationStep = 0.25;
 
 }  // namespace ccflutter::stability
