@@ -93,6 +93,16 @@ if(CCFLUTTER_TESTS)
                            PROPERTIES TIMEOUT 900)
     endif()
   endforeach()
+  # CI regression of study outputs against committed baselines (tests/regression/README.md).
+  add_test(NAME "regression: reduced paper studies equal their baselines"
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/regression/run_regression.sh
+                   $<TARGET_FILE:ccflutter> ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties("regression: reduced paper studies equal their baselines"
+                       PROPERTIES TIMEOUT 900)
+  add_test(NAME "scripts: plot_study.py draws every plot of a result file"
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/test_plot_study.sh
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests/regression/baselines/reg_fig10_aircraft_sweep_at_cg.h5
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
 
 if(CCFLUTTER_BENCH)
