@@ -10,6 +10,8 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
 PYTHON ?= /usr/bin/python3
 CCFLUTTER := $(BUILD_DIR)/ccflutter
+BENCH_REPETITIONS ?= 3
+BENCH_ARGS ?=
 
 .PHONY: deps build test paper bench clean configure
 
@@ -31,7 +33,7 @@ paper: deps build
 bench: deps
 	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DCCFLUTTER_BENCH=ON >/dev/null
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
-	@$(BUILD_DIR)/ccflutter_bench
+	@$(BUILD_DIR)/ccflutter_bench --benchmark_repetitions=$(BENCH_REPETITIONS) --benchmark_report_aggregates_only=true $(BENCH_ARGS)
 
 clean:
 	rm -rf $(BUILD_DIR)

@@ -1,5 +1,6 @@
 #include "ccflutter/stability/aeroelastic_system.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -23,6 +24,23 @@ AeroelasticModel::AeroelasticModel(CaseDefinition definition,
   }
   if (structure_->model.support == Support::Aircraft)
     rigid_rows_ = structure_->basis.shapes.topRows(2);  // free DOFs 0, 1 are w0, theta0
+  // Gamma_ab = sum_e l_e S_e(a,:)^T S_e(b,:): the strip integrals of the modal kinematics, so that
+  // strips with equal aerodynamics assemble in O(1) per airspeed, whatever the mesh.
+  const int n = modes();
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) {
+      gamma_[a][b] = Eigen::MatrixXd::Zero(n, n);
+      for (const auto& st : strips_)
+        gamma_[a][b].noalias() += st.weight * st.shape.row(a).transpose() * st.shape.row(b);
+    }
+}
+
+Eigen::MatrixXd AeroelasticModel::strip_integral(const Eigen::Matrix3d& P) const {
+  Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(modes(), modes());
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      if (P(a, b) != 0.0) sum.noalias() += P(a, b) * gamma_[a][b];
+  return sum;
 }
 
 Eigen::VectorXd AeroelasticModel::natural_frequencies() const {
@@ -114,6 +132,35 @@ void AeroelasticModel::aggregate_states(const std::vector<aero::StripAero>& stri
   }
 }
 
+// Every strip with the same aerodynamics (the same section model per unit length): the strip sums
+// of Eq. 14-15 become sum_ab P(a,b) Gamma_ab with 3 x 3 coefficient matrices P, and the
+// aggregated states of aggregate_states() follow the same way.
+void AeroelasticModel::assemble_uniform(const aero::StripAero& a, ModalSystem& s) const {
+  const int n = modes();
+  const int poles = static_cast<int>(a.A.rows());
+  const Eigen::Matrix<double, 3, 2> sel = work_selection();
+  s.K -= strip_integral(sel * a.Dr);
+  s.C -= strip_integral(sel * a.Dv);
+  s.M -= strip_integral(sel * a.Da);
+  s.F = Eigen::MatrixXd::Zero(n, poles * n);
+  s.A = Eigen::MatrixXd::Zero(poles * n, poles * n);
+  s.G1.resize(poles * n, n);
+  s.G2.resize(poles * n, n);
+  for (int j = 0; j < poles; ++j) {
+    s.F.middleCols(j * n, n).setIdentity();
+    s.A.block(j * n, j * n, n, n).diagonal().setConstant(a.A(j, j));
+    const Eigen::Vector3d force = sel * a.C.col(j);
+    s.G1.middleRows(j * n, n) = strip_integral(force * a.Br.row(j));
+    s.G2.middleRows(j * n, n) = strip_integral(force * a.Bv.row(j));
+  }
+}
+
+bool AeroelasticModel::uniform_span() const {
+  const auto& f = definition_.blowing.spanwise_factor;
+  return definition_.support == Support::Section ||
+         std::all_of(f.begin(), f.end(), [&](double x) { return x == f.front(); });
+}
+
 ModalSystem AeroelasticModel::modal_system(double velocity, double density_factor) const {
   const CaseDefinition& c = definition_;
   const int n = modes();
@@ -148,10 +195,13 @@ ModalSystem AeroelasticModel::modal_system(double velocity, double density_facto
     s.C.diagonal() = 2.0 * c.structural_damping * w;
 
   const int elements = section ? 1 : c.wing.elements;
+  // Reduced solver with the same aerodynamics on every strip: one section model, O(1) assembly.
+  const bool one_model = c.solver == SolverKind::Reduced && uniform_span();
   std::vector<aero::StripAero> strip_models;
-  strip_models.reserve(strips_.size());
+  strip_models.reserve(one_model ? 1 : strips_.size());
   bool first = true;
   for (const auto& st : strips_) {
+    if (one_model && !first) break;
     const double cmu = section ? 0.0 : aero::blowing_cmu(c.blowing, mach, st.element, elements);
     const aero::AirfoilPoint point = c.airfoil.at(mach, cmu, c.flight.alpha_deg);
     aero::SectionAirfoil airfoil{point.lift_slope, point.moment_slope, point.lift_slope};
@@ -166,10 +216,17 @@ ModalSystem AeroelasticModel::modal_system(double velocity, double density_facto
     strip_models.push_back(aero::strip_aero(model, airfoil, flow, geometry, c.aero.coefficients));
   }
 
-  const bool shared = shares_poles(strip_models);
-  if (c.solver == SolverKind::Reduced && !shared) s.notes.full_fallback = true;
-  if (c.solver == SolverKind::Reduced && shared) aggregate_states(strip_models, s);
-  else stack_states(strip_models, s);
+  if (one_model && strip_models.front().A.isDiagonal(0.0)) {
+    assemble_uniform(strip_models.front(), s);
+  } else {
+    if (one_model) {  // (not reached with the models of aero/: their A is diagonal)
+      strip_models.assign(strips_.size(), strip_models.front());
+    }
+    const bool shared = shares_poles(strip_models);
+    if (c.solver == SolverKind::Reduced && !shared) s.notes.full_fallback = true;
+    if (c.solver == SolverKind::Reduced && shared) aggregate_states(strip_models, s);
+    else stack_states(strip_models, s);
+  }
 
   if (c.tail && c.support == Support::Aircraft) {
     const aero::TailLoads t = aero::tail_loads(*c.tail, velocity, rho);

@@ -90,17 +90,22 @@ int positive_real_count(const RootSet& roots) {
   return count;
 }
 
-/// The tracked mode a real root belongs to: a tracked real root (or its split partner) at the
-/// same place, else the retained mode that dominates its modal part (rigid coordinates belong to
-/// the short period).
-std::string divergence_label(const RootLocus& locus, const TrackState& s, const Candidate& root) {
+/// The tracked mode whose reported root or split partner is this real root at airspeed v; -1 for
+/// a root of an untracked (aerodynamic-lag) branch.
+int owner(const RootLocus& locus, double v, const Candidate& root) {
   const double tolerance = 1e-6 * std::max(1.0, std::abs(root.p));
   for (int j = 0; j < locus.tracked_modes(); ++j) {
-    const auto& r = s.roots[j];
-    if (is_real(r.p) && (std::abs(r.p - root.p) < tolerance ||
-                         (r.has_partner && std::abs(r.partner - root.p) < tolerance)))
-      return locus.labels()[j];
+    const TrackedRoot r = locus.at(j, v);
+    if ((is_real(r.p) && std::abs(r.p - root.p) < tolerance) ||
+        (r.has_partner && std::abs(r.partner - root.p) < tolerance))
+      return j;
   }
+  return -1;
+}
+
+/// An untracked branch is named after the retained mode that dominates its modal part (rigid
+/// coordinates belong to the short period).
+std::string dominant_label(const RootLocus& locus, const Candidate& root) {
   Eigen::Index i = 0;
   root.z.cwiseAbs().maxCoeff(&i);
   const bool aircraft = locus.labels().front() == "SP";
@@ -115,16 +120,18 @@ const Candidate& nearest_zero_real(const RootSet& roots) {
   return *best;
 }
 
+bool right_half_plane(std::complex<double> p) { return p.real() > 0; }
+
 /// Divergence-type crossings: a real root of any branch through zero (aerodynamic-lag branches
-/// included: a section's static divergence appears on one). The parity of the number of real
-/// roots in the right half plane flips exactly then (a complex pair, or a real pair born from
-/// one, never changes it), so the crossing is bracketed and bisected on that parity.
+/// included: a section's static divergence appears on one), located by the sign of the rational
+/// form at p = 0 (zero_crossing_sign), bisected to 1e-6. A tracked mode reports the crossing
+/// only when its own (less stable) root changes side: when its split partner crosses while the
+/// reported root stays unstable, the mode's stability has not changed.
 void divergence_crossings(const RootLocus& locus, double speed_of_sound, std::vector<Crossing>& out) {
   const auto& v = locus.velocities();
-  const auto add = [&](double at, const TrackState& s, const Candidate& root, bool onset,
-                       bool at_start) {
+  const auto add = [&](double at, const std::string& mode, bool onset, bool at_start) {
     Crossing c;
-    c.mode = divergence_label(locus, s, root);
+    c.mode = mode;
     c.kind = onset ? CrossingKind::DivergenceOnset : CrossingKind::DivergenceRecovery;
     c.velocity = at;
     c.frequency = 0.0;
@@ -133,23 +140,39 @@ void divergence_crossings(const RootLocus& locus, double speed_of_sound, std::ve
     c.at_sweep_start = at_start;
     out.push_back(c);
   };
-  RootSet previous = locus.roots(v.front());
-  for (const auto& c : previous.candidates)
-    if (c.is_real() && c.p.real() > 0) add(v.front(), locus.states().front(), c, true, true);
-  for (std::size_t k = 0; k + 1 < v.size(); ++k) {
-    RootSet next = locus.roots(v[k + 1]);
-    const int before = positive_real_count(previous), after = positive_real_count(next);
-    if (before % 2 != after % 2) {
-      double a = v[k], b = v[k + 1];
-      while (b - a > kCrossingTolerance * b * 0.5) {
-        const double m = 0.5 * (a + b);
-        if (positive_real_count(locus.roots(m)) % 2 == before % 2) a = m;
-        else b = m;
-      }
-      const double at = 0.5 * (a + b);
-      add(at, locus.states()[k], nearest_zero_real(locus.roots(at)), after > before, false);
+  // At the start: every tracked mode that is a real unstable root, and untracked ones, once each.
+  std::vector<std::string> started;
+  const auto once = [&](const std::string& mode) {
+    if (std::find(started.begin(), started.end(), mode) != started.end()) return;
+    started.push_back(mode);
+    add(v.front(), mode, true, true);
+  };
+  for (const auto& c : locus.roots(v.front()).candidates)
+    if (c.is_real() && c.p.real() > 0) {
+      const int j = owner(locus, v.front(), c);
+      once(j >= 0 ? locus.labels()[j] : dominant_label(locus, c));
     }
-    previous = std::move(next);
+  for (std::size_t k = 0; k + 1 < v.size(); ++k) {
+    const bool before = locus.zero_crossing_sign_at(k);
+    if (locus.zero_crossing_sign_at(k + 1) == before) continue;
+    double a = v[k], b = v[k + 1];
+    while (b - a > kCrossingTolerance * b * 0.5) {
+      const double m = 0.5 * (a + b);
+      if (locus.zero_crossing_sign(m) == before) a = m;
+      else b = m;
+    }
+    const RootSet left = locus.roots(a), right = locus.roots(b);
+    const double at = 0.5 * (a + b);
+    const Candidate& root = nearest_zero_real(right);
+    const int j = owner(locus, b, root);
+    if (j < 0) {
+      // Onset when the root moves into the right half plane: more positive real roots after.
+      add(at, dominant_label(locus, root), positive_real_count(right) > positive_real_count(left),
+          false);
+      continue;
+    }
+    const bool was = right_half_plane(locus.at(j, a).p), is = right_half_plane(locus.at(j, b).p);
+    if (was != is) add(at, locus.labels()[j], is, false);
   }
 }
 

@@ -70,11 +70,17 @@ class AeroelasticModel {
   static void add_direct_terms(const ModalStrip& st, const aero::StripAero& a, ModalSystem& s);
   void stack_states(const std::vector<aero::StripAero>& strips, ModalSystem& s) const;
   void aggregate_states(const std::vector<aero::StripAero>& strips, ModalSystem& s) const;
+  void assemble_uniform(const aero::StripAero& a, ModalSystem& s) const;
+  /// sum_ab P(a,b) Gamma_ab (n x n).
+  Eigen::MatrixXd strip_integral(const Eigen::Matrix3d& P) const;
+  /// The aerodynamics is the same on every strip (no spanwise variation of blowing).
+  bool uniform_span() const;
 
   CaseDefinition definition_;
   std::shared_ptr<const StructuralCase> structure_;
   std::vector<ModalStrip> strips_;
   Eigen::MatrixXd rigid_rows_;  ///< 2 x n: w0 and theta0 of each mode (aircraft)
+  Eigen::MatrixXd gamma_[3][3];  ///< strip integrals of the modal kinematics (w, w', phi)
 };
 
 }  // namespace ccflutter::stability

@@ -29,7 +29,23 @@ class RootLocus {
   /// All roots at airspeed v (for eigen residual checks and root-locus plots).
   RootSet roots(double v) const { return eval_(v); }
 
+  /// zero_crossing_sign() (roots.hpp) at airspeed v, and at grid point k: it changes exactly
+  /// where a real root crosses zero.
+  bool zero_crossing_sign(double v) const;
+  bool zero_crossing_sign_at(std::size_t k) const { return parity_[k]; }
+
  private:
+  /// From `prev` to airspeed v: Newton continuation of every tracked root on the rational form
+  /// when it is safe (reduced solver, all roots oscillatory, a confident unambiguous step),
+  /// else the full eigen solve with assignment and local step halving.
+  /// `mode` >= 0: only that mode's root is wanted (the others may stay at their prediction).
+  TrackState step(const TrackState& prev, const TrackState* prev2, double v,
+                  const RationalForm& form, int mode) const;
+  std::optional<TrackState> newton_step(const TrackState& prev, const TrackState* prev2, double v,
+                                        const RationalForm& form, int only) const;
+  /// Roots from the eigensolver made accurate to rounding on the rational form.
+  void polish(TrackState& s, const RationalForm& form) const;
+
   const AeroelasticModel& model_;
   std::vector<double> velocities_;
   std::optional<NeutralSubspace> neutral_;
@@ -38,10 +54,16 @@ class RootLocus {
   std::vector<std::string> labels_;
   std::vector<double> natural_;
   std::vector<TrackState> states_;
+  std::vector<bool> parity_;
+  bool fast_;
 };
 
 /// Decades of density continuation at the first airspeed (from 10^-kContinuationDecades).
 constexpr int kContinuationDecades = 6;
+/// Newton continuation hands over to the eigen path when a root comes this close to the real
+/// axis (Im p <= k |p|: a pair may be about to split) or its mode shape changes this much.
+constexpr double kNewtonMinImag = 0.02;
+constexpr double kNewtonMinMac = 0.9;
 /// Step of the density continuation [decades].
 constexpr double kContinuationStep = 0.25;
 

@@ -1,0 +1,151 @@
+// Benchmarks of the per-airspeed pipeline and of whole studies (make bench). Medians over
+// repetitions; per-airspeed figures are reported as the counter us_per_airspeed.
+#include <benchmark/benchmark.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "ccflutter/stability/analysis.hpp"
+#include "ccflutter/stability/root_locus.hpp"
+#include "ccflutter/study/loader.hpp"
+#include "ccflutter/study/runner.hpp"
+
+using namespace ccflutter;
+
+namespace {
+
+const std::string kSource = CCFLUTTER_SOURCE_DIR;
+
+/// The baseline aircraft with high blowing (MODEL.md §6) at N elements, airspeeds 60-1000 ft/s.
+stability::CaseDefinition baseline(int elements, int airspeeds, stability::SolverKind solver) {
+  static study::InputCache cache;  // the airfoil table is parsed once
+  study::Value tree = study::load_yaml_file(kSource + "/configs/baseline.yaml");
+  study::apply_set(tree, "wing.blowing={schedule: constant_pressure_ratio, cmu_mach2: 0.004}");
+  study::apply_set(tree, "wing.elements=" + std::to_string(elements));
+  study::apply_set(tree, "flight.velocity={start: 60, stop: 1000, num: " + std::to_string(airspeeds) + "}");
+  auto c = study::parse_case_config(tree, cache).definition;
+  c.solver = solver;
+  return c;
+}
+
+struct Prepared {
+  stability::CaseDefinition definition;
+  std::shared_ptr<const stability::StructuralCase> structure;
+  std::unique_ptr<stability::AeroelasticModel> model;
+};
+
+Prepared prepare(int elements, int airspeeds, stability::SolverKind solver) {
+  Prepared p;
+  p.definition = baseline(elements, airspeeds, solver);
+  p.structure = std::make_shared<const stability::StructuralCase>(stability::build_structure(p.definition));
+  p.model = std::make_unique<stability::AeroelasticModel>(p.definition, p.structure);
+  return p;
+}
+
+void BM_StateMatrixAssembly(benchmark::State& state) {
+  const auto p = prepare(static_cast<int>(state.range(0)), 2, stability::SolverKind::Reduced);
+  for (auto _ : state) benchmark::DoNotOptimize(p.model->modal_system(300.0));
+}
+
+void BM_EigenSolve(benchmark::State& state) {
+  const auto solver = state.range(1) ? stability::SolverKind::Full : stability::SolverKind::Reduced;
+  const auto p = prepare(static_cast<int>(state.range(0)), 2, solver);
+  const auto system = p.model->modal_system(300.0);
+  const auto neutral = stability::neutral_subspace(*p.model);
+  for (auto _ : state) benchmark::DoNotOptimize(stability::solve_roots(system, 300.0, neutral));
+  state.SetLabel(solver == stability::SolverKind::Full ? "full" : "reduced");
+}
+
+void BM_Tracking(benchmark::State& state) {
+  // One assignment step of the eigen path (Hungarian on MAC and eigenvalue distance).
+  const auto p = prepare(20, 2, stability::SolverKind::Reduced);
+  const auto neutral = stability::neutral_subspace(*p.model);
+  const stability::RootLocus locus(*p.model, {300.0, 301.0});
+  const auto roots = stability::solve_roots(p.model->modal_system(302.0), 302.0, neutral);
+  const stability::ModeTracker tracker(p.definition.tracking, 19.0);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(tracker.match(roots, 302.0, locus.states()[1], &locus.states()[0]));
+}
+
+void BM_NewtonRoot(benchmark::State& state) {
+  // One tracked root continued on the rational form T(p) z = 0 (the fast path, per mode).
+  const auto p = prepare(20, 2, stability::SolverKind::Reduced);
+  const stability::RootLocus locus(*p.model, {300.0, 301.0});
+  const auto form = *stability::rational_form(p.model->modal_system(302.0));
+  const auto& root = locus.states()[1].roots[1];
+  for (auto _ : state)
+    benchmark::DoNotOptimize(stability::newton_root(form, root.p, root.z, false, 10.0));
+}
+
+void BM_PerAirspeed(benchmark::State& state) {
+  // The tracked root locus alone (no crossings), 2000 airspeeds.
+  const auto p = prepare(static_cast<int>(state.range(0)), 2000, stability::SolverKind::Reduced);
+  for (auto _ : state) benchmark::DoNotOptimize(stability::RootLocus(*p.model, p.definition.flight.velocities));
+  state.counters["us_per_airspeed"] = benchmark::Counter(
+      2000.0 * state.iterations(), benchmark::Counter::kIsRate | benchmark::Counter::kInvert,
+      benchmark::Counter::kIs1000);
+}
+
+void BM_WholeCase(benchmark::State& state) {
+  // analyse_case over 2000 airspeeds: structure, root locus, crossings, damping minima.
+  const auto c = baseline(static_cast<int>(state.range(0)), 2000, stability::SolverKind::Reduced);
+  for (auto _ : state) benchmark::DoNotOptimize(stability::analyse_case(c));
+  state.counters["us_per_airspeed"] = benchmark::Counter(
+      2000.0 * state.iterations(), benchmark::Counter::kIsRate | benchmark::Counter::kInvert,
+      benchmark::Counter::kIs1000);
+}
+
+double run_study_seconds(const std::string& path, int threads) {
+  study::InputCache cache;
+  const auto loaded = study::load_and_validate(path, {}, cache);
+  study::RunOptions o;
+  o.threads = threads;
+  o.cache_dir = "";
+  const auto plan = study::plan_study(loaded, o, cache);
+  std::atomic<bool> stop{false};
+  const auto start = std::chrono::steady_clock::now();
+  study::run_study(loaded, plan, o, stop, study::RunObserver{});
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void BM_PaperStudies(benchmark::State& state) {
+  // Every study in studies/ (the make paper set) with -j threads, no cache, no output.
+  const int threads = static_cast<int>(state.range(0));
+  std::vector<std::string> studies;
+  for (const auto& e : std::filesystem::directory_iterator(kSource + "/studies"))
+    if (e.path().extension() == ".yaml") studies.push_back(e.path().string());
+  std::sort(studies.begin(), studies.end());
+  for (auto _ : state) {
+    double total = 0;
+    for (const auto& s : studies) total += run_study_seconds(s, threads);
+    state.SetIterationTime(total);
+  }
+  state.SetLabel("-j " + std::to_string(threads));
+}
+
+void BM_Study100x200(benchmark::State& state) {
+  // A 100-case, 200-airspeed study (10 sweeps x 10 fuselage inertias) with -j 2.
+  const auto path = std::filesystem::temp_directory_path() / "ccflutter_bench_100x200.yaml";
+  std::ofstream(path) << "study: bench_100x200\nbase: " << kSource << "/configs/baseline.yaml\n"
+                      << "set:\n  wing.blowing: {schedule: constant_pressure_ratio, cmu_mach2: 0.004}\n"
+                      << "  flight.velocity: {start: 80, stop: 1000, num: 200}\n"
+                      << "sweep:\n  product:\n    wing.sweep: {start: -45, stop: 45, num: 10}\n"
+                      << "    fuselage.pitch_inertia: {start: 8559, stop: 34237, num: 10}\n";
+  for (auto _ : state) state.SetIterationTime(run_study_seconds(path.string(), static_cast<int>(state.range(0))));
+  state.SetLabel("-j " + std::to_string(state.range(0)));
+}
+
+}  // namespace
+
+BENCHMARK(BM_StateMatrixAssembly)->Arg(10)->Arg(20)->Arg(40)->Arg(80)->Arg(160)->Arg(320)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EigenSolve)->Args({20, 0})->Args({320, 0})->Args({10, 1})->Args({20, 1})->Args({40, 1})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Tracking)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_NewtonRoot)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PerAirspeed)->Arg(10)->Arg(20)->Arg(40)->Arg(80)->Arg(160)->Arg(320)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_WholeCase)->Arg(10)->Arg(20)->Arg(40)->Arg(80)->Arg(160)->Arg(320)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_PaperStudies)->Arg(1)->Arg(2)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_Study100x200)->Arg(2)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
+
+BENCHMARK_MAIN();
