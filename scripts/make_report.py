@@ -35,6 +35,7 @@ class Case:
         self.message = text(group.attrs.get("message", ""))
         self.velocity = group["velocity"][()]
         self.labels = [text(x) for x in group["mode_label"][()]]
+        self.natural = group["natural_frequency"][()]
         self.damping = group["damping"][()]
         self.frequency = group["frequency"][()]
         self.eigenvalue = group["eigenvalue"][()]
@@ -165,17 +166,29 @@ def r2(s):
     return evidence, REPRODUCED if ok else PARTLY, reason
 
 
+def bff_onsets(case):
+    """Body-freedom flutter: the short period coupling with the first bending mode (paper), i.e.
+    a flutter onset of SP or 1B after the start at a frequency no higher than 1.5 x the 1B natural
+    frequency (a higher-frequency onset is a different mechanism)."""
+    b = case.column("1B")
+    limit = 1.5 * case.natural[b]
+    return [x for x in case.crossings if x["kind"] == "flutter_onset" and not x["at_start"]
+            and x["mode"] in ("SP", "1B") and x["frequency"] <= limit]
+
+
 def r3(s):
     c = s["fig07_aircraft_no_blowing"].case()
     sp = c.column("SP")
     w = np.abs(c.frequency[:, sp])
     elastic_stable = not [x for x in c.crossings if x["mode"] in ("1B", "1T")]
-    bff = [x for x in c.crossings if x["kind"] == "flutter_onset" and x["mode"] in ("SP", "1B")]
+    bff = bff_onsets(c)
     evidence = [
         "1B and 1T: %s" % ("no crossing (as R1)" if elastic_stable else "crossings present"),
-        "SP frequency %.2f rad/s at %s rising to %.2f rad/s at %s; SP least damping %s"
-        % (w[0], fmt_v(c.velocity[0]), w[-1], fmt_v(c.velocity[-1]), fmt_z(c.least("SP"))),
-        "body-freedom flutter onset (SP or 1B) in the baseline: %s"
+        "SP frequency %.2f rad/s at %s rising to %.2f rad/s at %s (1B natural %.2f rad/s); SP least "
+        "damping %s at %s" % (w[0], fmt_v(c.velocity[0]), w[-1], fmt_v(c.velocity[-1]),
+                              c.natural[c.column("1B")], fmt_z(c.least("SP")),
+                              fmt_v(c.min_damping["SP"]["velocity"])),
+        "body-freedom flutter onset (SP or 1B, at most 1.5 x the 1B frequency): %s"
         % (fmt_v(bff[0]["velocity"]) if bff else "none up to 1000 ft/s")]
     verdict = PARTLY if elastic_stable and w[-1] > w[0] else NOT_REPRODUCED
     if bff and between(bff[0]["velocity"], 700, 900):
@@ -183,24 +196,28 @@ def r3(s):
     reason = ""
     sens = s.get("r03_bff_sensitivity")
     if sens:
-        rows = []
-        holds = []
+        rows, holds = [], []
         for cid, case in sens.cases.items():
             if not case.ok():
                 rows.append("%s failed" % cid)
                 continue
-            on = [x for x in case.crossings if x["kind"] in ("flutter_onset", "divergence_onset")
-                  and not x["at_start"] and x["mode"] != "1T"]
-            v = min((x["velocity"] for x in on), default=None)
-            rows.append("%s: %s" % (cid, "%s (%s)" % (fmt_v(v), ", ".join(
-                "%s %s" % (x["mode"], x["kind"].split("_")[0]) for x in on)) if v else "none"))
-            if between(v, 700, 900):
+            on = bff_onsets(case)
+            other = [x for x in case.crossings if x["kind"] == "flutter_onset" and not x["at_start"]
+                     and x not in on and x["mode"] != "1T"]
+            text_on = "BFF %s" % fmt_v(on[0]["velocity"]) if on else "no BFF"
+            if other:
+                text_on += " (%s flutter at %s, %.0f rad/s)" % (other[0]["mode"], fmt_v(other[0]["velocity"]),
+                                                              other[0]["frequency"])
+            rows.append("%s: %s, SP least damping %s" % (cid, text_on, fmt_z(case.least("SP"))))
+            if on and between(on[0]["velocity"], 700, 900):
                 holds.append(cid)
-        evidence.append("sensitivity (r03_bff_sensitivity, first onset below 1000 ft/s other than the "
-                        "low-speed 1T): " + "; ".join(rows))
+        evidence.append("sensitivity r03_bff_sensitivity (1B 1.6-4 Hz, wing mass readings a/b): "
+                        + "; ".join(rows))
         if verdict != REPRODUCED:
-            reason = ("the baseline's assumed 1B frequency (3.0 Hz) and wing mass put body-freedom "
-                      "flutter beyond 1000 ft/s; the claim (onset 700-900 ft/s) holds for: %s"
+            reason = ("with the assumed stiffness, mass and tail data the short-period frequency rises "
+                      "towards the 1B frequency but its damping stays positive to 1000 ft/s; "
+                      "body-freedom flutter near 800 ft/s holds for: %s (the higher-frequency onsets "
+                      "of the softest wings are bending-torsion couplings, not BFF)"
                       % (", ".join(holds) if holds else "none of the sensitivity cases"))
     return evidence, verdict, reason
 
