@@ -254,12 +254,20 @@ def r5(s):
     evidence = ["1B required structural damping, cantilevered: " + ", ".join(
         "%+d deg %.4f" % (k, v) for k, v in sorted(req.items()))]
     ok = req[45] < min(req[0], req[-45])
+    sens = s.get("r05_sweep_sensitivity")
+    if sens:
+        cmu = sweep_required(sens, "constant_cmu_")
+        evidence.append("at constant C_mu = 0.0444 instead of constant pressure ratio "
+                        "(r05_sweep_sensitivity): " + ", ".join(
+                            "%+d deg %.4f" % (k, v) for k, v in sorted(cmu.items())))
     reason = "" if ok else (
-        "with a negative lift slope the sweep term of Eq. 11 (dalpha = -w' tan(sweep)) turns the "
-        "aft-swept wing's bending wash-out into a destabilising bending-lift coupling, and at "
-        "constant pressure ratio the lower normal Mach number keeps C_mu (and the negative slope) "
-        "high to a higher airspeed; the representative CC table (MODEL.md §6) saturates at a "
-        "strongly negative slope at high C_mu, where the real airfoil data may not")
+        "the aft-swept wing is the most unstable here, at constant pressure ratio and at constant "
+        "C_mu alike, so the blowing schedule is not the cause: with a negative lift slope the sweep "
+        "term of Eq. 11 (dalpha = -w' tan(sweep), MODEL.md §0) turns the aft-swept wing's bending "
+        "wash-out into a destabilising bending-lift coupling that lowers the 1B frequency and raises "
+        "its negative damping ratio. The paper's opposite trend needs airfoil data (lift slope and "
+        "aerodynamic centre against C_mu and Mach) that it does not print; the representative table "
+        "of MODEL.md §6 is the assumed input most likely responsible")
     return evidence, REPRODUCED if ok else NOT_REPRODUCED, reason
 
 
@@ -396,7 +404,7 @@ CLAIMS = [
      "slightly weaker than R2; SP statically unstable, restabilising at about 400 ft/s", r4,
      ["fig08_aircraft_high_blowing"]),
     ("R5", "Fig. 9", "cantilever, high blowing, sweep -45/0/+45: the aft-swept wing has the weakest 1B "
-     "instability", r5, ["fig09_cantilever_sweep"]),
+     "instability", r5, ["fig09_cantilever_sweep", "r05_sweep_sensitivity"]),
     ("R6", "Fig. 10", "free-free at the CG, no tail, high blowing: aft-swept weakest; rigid-body freedom "
      "weakens CC flutter; aft-swept needs about 50 % less damping than cantilevered; small effect "
      "for the straight wing", r6, ["fig10_aircraft_sweep_at_cg"]),
@@ -463,7 +471,7 @@ def main(argv=None) -> int:
               "|---|---|---|---|---|---|---|"]
     counts = {}
     for cid, fig, claim, fn, needs in CLAIMS:
-        if not all(n in studies for n in needs if n != "r03_bff_sensitivity"):
+        if not all(n in studies for n in needs if "sensitivity" not in n):
             evidence, verdict, reason = ["missing result files: %s" % ", ".join(n for n in needs if n not in studies)], MISSING, ""
         else:
             try:
