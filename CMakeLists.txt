@@ -105,6 +105,16 @@ if(CCFLUTTER_TESTS)
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
 
+# The MPI build's test (make test-mpi): mpirun -np 2 and 3 equal the threaded output.
+if(CCFLUTTER_MPI AND CCFLUTTER_TESTS)
+  add_test(NAME "mpi: mpirun -np 2 and -np 3 equal the threaded output"
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/mpi/test_mpi.sh
+                   $<TARGET_FILE:ccflutter> ${MPIEXEC_EXECUTABLE}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties("mpi: mpirun -np 2 and -np 3 equal the threaded output"
+                       PROPERTIES TIMEOUT 600 LABELS mpi)
+endif()
+
 if(CCFLUTTER_BENCH)
   find_package(benchmark REQUIRED)
   file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)

@@ -4,16 +4,18 @@
 #   make test    deps + build + every test (.ci/run calls this)
 #   make paper   build, run every study in studies/, plots and results/REPORT.md
 #   make bench   benchmarks (not part of make test)
+#   make test-mpi  the MPI build (-DCCFLUTTER_MPI=ON) in build-mpi/ and its mpirun test (.ci/run)
 
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
 PYTHON ?= /usr/bin/python3
 CCFLUTTER := $(BUILD_DIR)/ccflutter
+MPI_BUILD_DIR ?= build-mpi
 BENCH_REPETITIONS ?= 3
 BENCH_ARGS ?=
 
-.PHONY: deps build test paper bench clean configure
+.PHONY: deps build test paper bench clean configure test-mpi
 
 deps:
 	@scripts/deps.sh
@@ -26,6 +28,12 @@ build: configure
 
 test: deps build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+# Only the ccflutter target: the test drives the executable with mpirun.
+test-mpi: deps
+	@cmake -S . -B $(MPI_BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DCCFLUTTER_MPI=ON -DCCFLUTTER_TESTS=ON $(CMAKE_FLAGS) >/dev/null
+	@cmake --build $(MPI_BUILD_DIR) -j $(JOBS) --target ccflutter
+	@cd $(MPI_BUILD_DIR) && ctest --output-on-failure --no-tests=error -L mpi
 
 paper: deps build
 	@$(MAKE) --no-print-directory -f scripts/paper.mk CCFLUTTER=$(CCFLUTTER) PYTHON=$(PYTHON)

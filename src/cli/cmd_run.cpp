@@ -8,11 +8,13 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <regex>
 
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "ccflutter/study/mpi_runner.hpp"
 #include "ccflutter/study/runner.hpp"
 
 namespace ccflutter::cli {
@@ -130,9 +132,52 @@ void write_depfile(const std::string& path, const std::string& output,
   for (const auto& f : inputs) out << f << ":\n";  // a deleted input does not break make
 }
 
+/// A worker rank of an MPI run (rank > 0): load the same study, compute the cases rank 0 hands
+/// out (-j threads, default 1). Prints nothing: rank 0 reports everything, its exit code is the job's.
+int serve_mpi(const RunArgs& a, const study::mpi::Session& mpi) {
+  install_signal_handlers();  // a signal stops rank 0 handing out work; a worker finishes its case
+  try {
+    study::InputCache cache;
+    std::optional<study::LoadedStudy> loaded;
+    std::string error;
+    try {
+      loaded.emplace(study::load_and_validate(a.file, a.sets, cache));
+    } catch (const InputError& e) {
+      for (const auto& d : e.diagnostics()) error += (error.empty() ? "" : "\n") + d.str();
+    } catch (const std::exception& e) {
+      error = describe(e);
+    }
+    study::mpi::serve(mpi, loaded ? &*loaded : nullptr, error, cache, a.threads > 0 ? a.threads : 1);
+  } catch (...) {
+    return kInternalError;
+  }
+  return kOk;
+}
+
 int run(const RunArgs& a, const std::string& command_line) {
+  // Under mpirun with K > 1 ranks (MPI build): rank 0 plans, hands out cases and writes the files,
+  // the other ranks compute. With K = 1, or not under an MPI launcher: the threaded runner.
+  study::mpi::Session mpi;
+  if (mpi.size() > 1 && mpi.rank() != 0) return study::mpi::enabled() ? serve_mpi(a, mpi) : kOk;
+  std::optional<study::mpi::Coordinator> coordinator;  // destroyed before mpi: releases workers
+  if (mpi.size() > 1) {
+    if (study::mpi::enabled())
+      coordinator.emplace(mpi);
+    else if (!a.quiet)
+      std::cerr << fmt::format("warning: this ccflutter is built without MPI (CCFLUTTER_MPI=OFF): "
+                               "rank 0 runs the study with threads, the other {} ranks do nothing\n",
+                               mpi.size() - 1);
+  }
   study::InputCache cache;
   const auto loaded = study::load_and_validate(a.file, a.sets, cache);
+  if (coordinator) {
+    const auto problems = coordinator->worker_problems();
+    for (const auto& p : problems) std::cerr << "ccflutter: " << p << '\n';
+    if (!problems.empty()) {
+      std::cerr << "ccflutter: not every MPI rank can load the study; nothing was run\n";
+      return kInternalError;
+    }
+  }
   study::RunOptions o;
   o.threads = a.threads;
   o.force = a.force;
@@ -162,7 +207,8 @@ int run(const RunArgs& a, const std::string& command_line) {
     progress.finished(p, r, s);
   };
   observer.warning = [&](const std::string& w) { progress.warning(w); };
-  const auto report = study::run_study(loaded, plan, o, g_stop, observer);
+  const auto report = coordinator ? coordinator->run(loaded, plan, o, g_stop, observer)
+                                  : study::run_study(loaded, plan, o, g_stop, observer);
   progress.end();
   if (!a.quiet)
     std::cerr << fmt::format("{} cases: {} computed, {} cached, {} failed{} -> {}\n", report.cases,

@@ -70,42 +70,47 @@ void write_manifest(const std::string& path, const std::map<std::string, std::st
 
 std::string yaml_text(const Value& v) { return v.is_scalar() ? v.text() : canonical(v); }
 
+}  // namespace
+
 // ---- structural models shared between cases (DESIGN §1) -------------------------------------
 
-class StructureCache {
- public:
-  std::shared_ptr<const stability::StructuralCase> get(const stability::CaseDefinition& c) {
-    const std::string key = stability::structural_key(c);
-    std::shared_future<std::shared_ptr<const stability::StructuralCase>> future;
-    std::promise<std::shared_ptr<const stability::StructuralCase>> promise;
-    bool build = false;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      auto it = models_.find(key);
-      if (it == models_.end()) {
-        future = promise.get_future().share();
-        models_.emplace(key, future);
-        build = true;
-      } else {
-        future = it->second;
-      }
-    }
-    if (build) {
-      try {
-        promise.set_value(std::make_shared<const stability::StructuralCase>(stability::build_structure(c)));
-      } catch (...) {
-        promise.set_exception(std::current_exception());
-      }
-    }
-    return future.get();  // rethrows a failed build in every case that needs it
-  }
-
- private:
-  std::mutex mutex_;
-  std::map<std::string, std::shared_future<std::shared_ptr<const stability::StructuralCase>>> models_;
+struct StructureCache::Impl {
+  std::mutex mutex;
+  std::map<std::string, std::shared_future<std::shared_ptr<const stability::StructuralCase>>> models;
 };
 
-stability::CaseResult compute(const stability::CaseDefinition& c, StructureCache& structures) {
+StructureCache::StructureCache() : impl_(std::make_unique<Impl>()) {}
+StructureCache::~StructureCache() = default;
+
+std::shared_ptr<const stability::StructuralCase> StructureCache::get(
+    const stability::CaseDefinition& c) {
+  const std::string key = stability::structural_key(c);
+  std::shared_future<std::shared_ptr<const stability::StructuralCase>> future;
+  std::promise<std::shared_ptr<const stability::StructuralCase>> promise;
+  bool build = false;
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    auto it = impl_->models.find(key);
+    if (it == impl_->models.end()) {
+      future = promise.get_future().share();
+      impl_->models.emplace(key, future);
+      build = true;
+    } else {
+      future = it->second;
+    }
+  }
+  if (build) {
+    try {
+      promise.set_value(std::make_shared<const stability::StructuralCase>(stability::build_structure(c)));
+    } catch (...) {
+      promise.set_exception(std::current_exception());
+    }
+  }
+  return future.get();  // rethrows a failed build in every case that needs it
+}
+
+stability::CaseResult compute_case(const LoadedStudy& study, int index, StructureCache& structures) {
+  const auto& c = study.configs.at(static_cast<std::size_t>(index)).definition;
   try {
     return stability::analyse_case(c, structures.get(c));
   } catch (const std::exception& e) {
@@ -116,14 +121,6 @@ stability::CaseResult compute(const stability::CaseDefinition& c, StructureCache
     return r;
   }
 }
-
-struct Done {
-  std::size_t slot;  // position in the plan
-  stability::CaseResult result;
-  double seconds;
-};
-
-}  // namespace
 
 io::ResultCase make_result_case(const StudyCase& c, const std::string& key,
                                 stability::CaseResult result) {
@@ -158,9 +155,9 @@ std::vector<PlannedCase> plan_study(const LoadedStudy& study, const RunOptions& 
   return plan;
 }
 
-RunReport run_study(const LoadedStudy& study, const std::vector<PlannedCase>& plan,
-                    const RunOptions& options, const std::atomic<bool>& stop,
-                    const RunObserver& observer) {
+RunReport run_study_with(const LoadedStudy& study, const std::vector<PlannedCase>& plan,
+                         const RunOptions& options, const RunObserver& observer,
+                         const CaseExecutor& executor) {
   RunReport report;
   report.cases = static_cast<int>(plan.size());
   std::vector<std::optional<io::ResultCase>> results(plan.size());
@@ -185,43 +182,41 @@ RunReport run_study(const LoadedStudy& study, const std::vector<PlannedCase>& pl
   }
   observer.started(report.cases, static_cast<int>(to_run.size()));
 
-  const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
-  StructureCache structures;
-  tbb::concurrent_bounded_queue<Done> queue;
-  std::atomic<std::size_t> next{0};
-  std::thread workers([&] {
-    tbb::task_arena arena(threads);
-    arena.execute([&] {
-      tbb::task_group group;
-      for (int t = 0; t < threads; ++t)
-        group.run([&] {
-          for (;;) {
-            if (stop.load()) return;
-            const std::size_t k = next.fetch_add(1);
-            if (k >= to_run.size()) return;
-            const std::size_t slot = to_run[k];
-            const auto start = std::chrono::steady_clock::now();
-            auto result = compute(study.configs[plan[slot].index].definition, structures);
-            const double seconds =
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            queue.push(Done{slot, std::move(result), seconds});
-          }
-        });
-      group.wait();
-    });
-    queue.push(Done{plan.size(), {}, 0.0});  // end marker
-  });
+  // The result file: the cases in index order, complete when none is missing.
+  const auto assemble = [&](bool take) {
+    io::ResultFile file;
+    file.study_name = study.study.name;
+    file.study_yaml = study.study.source_text;
+    file.command_line = options.command_line;
+    file.swept_keys = study.study.swept_keys;
+    file.study_cases = static_cast<int>(study.study.cases.size());
+    file.complete = true;
+    for (auto& r : results) {
+      if (r) file.cases.push_back(take ? std::move(*r) : *r);
+      else file.complete = false;
+    }
+    return file;
+  };
+  const auto write = [&](const io::ResultFile& file) {
+    if (options.output.empty()) return;
+    if (fs::path(options.output).has_parent_path())
+      fs::create_directories(fs::path(options.output).parent_path());
+    io::write_result_file(options.output, file);
+  };
+  const auto checkpoint = [&] {
+    auto file = assemble(false);
+    file.complete = false;
+    write(file);
+  };
 
   // The single writer: cache entries as results arrive.
   if (!options.cache_dir.empty()) fs::create_directories(options.cache_dir);
-  for (;;) {
-    Done done;
-    queue.pop(done);
-    if (done.slot == plan.size()) break;
-    const auto& p = plan[done.slot];
+  executor(to_run, [&](ComputedCase done) {
+    const auto& p = plan.at(done.slot);
+    if (results[done.slot]) return;  // delivered twice: keep the first
     const bool ok = done.result.status == stability::CaseStatus::Ok;
     results[done.slot] = make_result_case(study.study.cases[p.index], p.key, std::move(done.result));
-    if (ok && !options.cache_dir.empty()) {
+    if (ok && !done.stored && !options.cache_dir.empty()) {
       try {
         io::write_case_entry(cache_entry_path(options.cache_dir, p.key), *results[done.slot]);
       } catch (const std::exception& e) {
@@ -231,26 +226,11 @@ RunReport run_study(const LoadedStudy& study, const std::vector<PlannedCase>& pl
     ++report.computed;
     if (!ok) ++report.failed;
     observer.finished(p, results[done.slot]->result, done.seconds);
-  }
-  workers.join();
+  }, checkpoint);
 
-  io::ResultFile file;
-  file.study_name = study.study.name;
-  file.study_yaml = study.study.source_text;
-  file.command_line = options.command_line;
-  file.swept_keys = study.study.swept_keys;
-  file.study_cases = static_cast<int>(study.study.cases.size());
-  file.complete = true;
-  for (auto& r : results) {
-    if (r) file.cases.push_back(std::move(*r));
-    else file.complete = false;
-  }
+  const io::ResultFile file = assemble(true);
   report.interrupted = !file.complete;
-  if (!options.output.empty()) {
-    if (fs::path(options.output).has_parent_path())
-      fs::create_directories(fs::path(options.output).parent_path());
-    io::write_result_file(options.output, file);
-  }
+  write(file);
   if (!options.cache_dir.empty()) {
     const std::string path = manifest_path(options.cache_dir, study.study.name);
     auto ids = read_manifest(path);
@@ -259,6 +239,50 @@ RunReport run_study(const LoadedStudy& study, const std::vector<PlannedCase>& pl
     write_manifest(path, ids);
   }
   return report;
+}
+
+RunReport run_study(const LoadedStudy& study, const std::vector<PlannedCase>& plan,
+                    const RunOptions& options, const std::atomic<bool>& stop,
+                    const RunObserver& observer) {
+  // One case per thread on a oneTBB arena; results go through a queue to the calling thread.
+  const auto threaded = [&](const std::vector<std::size_t>& to_run,
+                            const std::function<void(ComputedCase)>& deliver,
+                            const std::function<void()>& /*checkpoint: not needed*/) {
+    const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+    StructureCache structures;
+    tbb::concurrent_bounded_queue<ComputedCase> queue;
+    std::atomic<std::size_t> next{0};
+    std::thread workers([&] {
+      tbb::task_arena arena(threads);
+      arena.execute([&] {
+        tbb::task_group group;
+        for (int t = 0; t < threads; ++t)
+          group.run([&] {
+            for (;;) {
+              if (stop.load()) return;
+              const std::size_t k = next.fetch_add(1);
+              if (k >= to_run.size()) return;
+              const std::size_t slot = to_run[k];
+              const auto start = std::chrono::steady_clock::now();
+              auto result = compute_case(study, plan[slot].index, structures);
+              const double seconds =
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+              queue.push(ComputedCase{slot, std::move(result), seconds, false});
+            }
+          });
+        group.wait();
+      });
+      queue.push(ComputedCase{plan.size(), {}, 0.0, false});  // end marker
+    });
+    for (;;) {
+      ComputedCase done;
+      queue.pop(done);
+      if (done.slot == plan.size()) break;
+      deliver(std::move(done));
+    }
+    workers.join();
+  };
+  return run_study_with(study, plan, options, observer, threaded);
 }
 
 }  // namespace ccflutter::study

@@ -5,12 +5,18 @@
 // keeps every completed case when interrupted, and writes the result file atomically.
 
 #include <atomic>
+#include <cstddef>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "ccflutter/io/result_file.hpp"
 #include "ccflutter/study/loader.hpp"
+
+namespace ccflutter::stability {
+struct StructuralCase;
+}
 
 namespace ccflutter::study {
 
@@ -57,6 +63,51 @@ std::vector<PlannedCase> plan_study(const LoadedStudy& study, const RunOptions& 
 RunReport run_study(const LoadedStudy& study, const std::vector<PlannedCase>& plan,
                     const RunOptions& options, const std::atomic<bool>& stop,
                     const RunObserver& observer);
+
+/// Structural models shared between the cases one process computes (DESIGN §1): each distinct
+/// structure (stability::structural_key) is built once, by the first case that needs it, and
+/// shared read-only. Thread-safe.
+class StructureCache {
+ public:
+  StructureCache();
+  ~StructureCache();
+  StructureCache(const StructureCache&) = delete;
+  StructureCache& operator=(const StructureCache&) = delete;
+  /// Rethrows a failed build in every case that needs it.
+  std::shared_ptr<const stability::StructuralCase> get(const stability::CaseDefinition& c);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Compute study case `index` (position in study.study.cases) exactly as run_study does. Never
+/// throws: a failure is a CaseStatus::Failed result with its message.
+stability::CaseResult compute_case(const LoadedStudy& study, int index, StructureCache& structures);
+
+/// A case computed by a CaseExecutor.
+struct ComputedCase {
+  std::size_t slot = 0;  ///< position in the plan
+  stability::CaseResult result;
+  double seconds = 0.0;
+  bool stored = false;  ///< its cache entry is already written (do not write it again)
+};
+
+/// Computes the plan slots `to_run` (in any order, on any threads or processes) and calls
+/// `deliver` on the calling thread for each finished one; returns when nothing more will come.
+/// Cases it does not deliver (stopped) are missing from the result file (complete = false).
+/// `checkpoint` (calling thread) writes the result file with the cases delivered so far, marked
+/// complete = false: an executor that must wait after a stop calls it first (mpirun kills soon).
+using CaseExecutor = std::function<void(const std::vector<std::size_t>& to_run,
+                                        const std::function<void(ComputedCase)>& deliver,
+                                        const std::function<void()>& checkpoint)>;
+
+/// run_study with another way of computing the cases (the MPI runner): reads the cached cases,
+/// writes cache entries of delivered cases (unless stored), the result file and the id manifest,
+/// all on the calling thread.
+RunReport run_study_with(const LoadedStudy& study, const std::vector<PlannedCase>& plan,
+                         const RunOptions& options, const RunObserver& observer,
+                         const CaseExecutor& executor);
 
 /// The cache entry file of a case key.
 std::string cache_entry_path(const std::string& cache_dir, const std::string& key);
