@@ -48,8 +48,19 @@ file(GLOB_RECURSE CCFLUTTER_CORE_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/src/study/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/io/*.cpp)
 
+# The MPI distributor is the only MPI-aware source: compiled apart, so that switching
+# CCFLUTTER_MPI on in an existing build recompiles one file instead of the whole library.
+list(REMOVE_ITEM CCFLUTTER_CORE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/study/mpi_runner.cpp)
+add_library(ccflutter_mpi OBJECT src/study/mpi_runner.cpp)
+target_compile_features(ccflutter_mpi PRIVATE cxx_std_17)
+target_compile_options(ccflutter_mpi PRIVATE -Wall -Wextra)
+target_include_directories(ccflutter_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(ccflutter_mpi SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(ccflutter_mpi PRIVATE Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
+                      yaml-cpp TBB::tbb)
+
 add_library(ccflutter_core STATIC ${CCFLUTTER_CORE_SOURCES}
-            ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp)
+            ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp $<TARGET_OBJECTS:ccflutter_mpi>)
 add_library(ccflutter::core ALIAS ccflutter_core)
 target_compile_features(ccflutter_core PUBLIC cxx_std_17)
 target_compile_options(ccflutter_core PRIVATE -Wall -Wextra)
@@ -61,8 +72,10 @@ target_link_libraries(ccflutter_core
 target_compile_definitions(ccflutter_core PRIVATE ${HDF5_DEFINITIONS})
 if(CCFLUTTER_MPI)
   find_package(MPI REQUIRED COMPONENTS C)
-  target_compile_definitions(ccflutter_core PUBLIC CCFLUTTER_HAVE_MPI=1)
-  target_link_libraries(ccflutter_core PUBLIC MPI::MPI_C)
+  target_compile_definitions(ccflutter_mpi PRIVATE CCFLUTTER_HAVE_MPI=1)
+  target_link_libraries(ccflutter_mpi PRIVATE MPI::MPI_C)
+  # link-only: MPI's include paths and flags must not reach (and rebuild) the other sources
+  target_link_libraries(ccflutter_core INTERFACE $<LINK_ONLY:MPI::MPI_C>)
 endif()
 
 file(GLOB CCFLUTTER_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
@@ -122,4 +135,26 @@ if(CCFLUTTER_BENCH)
   target_link_libraries(ccflutter_bench PRIVATE ccflutter::core benchmark::benchmark)
   target_compile_definitions(ccflutter_bench PRIVATE
     CCFLUTTER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+endif()
+
+if(CCFLUTTER_FUZZ)
+  # libFuzzer target of the config loader (fuzz/fuzz_config.cpp; scripts/ci_hardening.sh fuzz).
+  # The loader's own sources are compiled into it with coverage instrumentation, so the fuzzer
+  # sees their branches (the library's copies are not instrumented for it) and the rest of the
+  # library is not rebuilt.
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CCFLUTTER_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_executable(fuzz_config fuzz/fuzz_config.cpp
+    src/core/error.cpp src/core/units.cpp src/core/atmosphere.cpp
+    src/study/value.cpp src/study/config.cpp src/study/study.cpp src/study/loader.cpp
+    src/aero/airfoil_table.cpp)
+  target_compile_features(fuzz_config PRIVATE cxx_std_17)
+  target_include_directories(fuzz_config PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  set(fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
+  target_compile_options(fuzz_config PRIVATE ${fuzz_flags} -fno-omit-frame-pointer -g)
+  target_link_options(fuzz_config PRIVATE ${fuzz_flags})
+  target_link_libraries(fuzz_config PRIVATE Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
+                        yaml-cpp OpenSSL::Crypto)
+  target_compile_definitions(fuzz_config PRIVATE CCFLUTTER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 endif()

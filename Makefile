@@ -4,14 +4,15 @@
 #   make test    deps + build + every test (.ci/run calls this)
 #   make paper   build, run every study in studies/, plots and results/REPORT.md
 #   make bench   benchmarks (not part of make test)
-#   make test-mpi  the MPI build (-DCCFLUTTER_MPI=ON) in build-mpi/ and its mpirun test (.ci/run)
+#   make test-mpi  the MPI build (-DCCFLUTTER_MPI=ON) and its mpirun test (.ci/run)
 
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?=
 PYTHON ?= /usr/bin/python3
 CCFLUTTER := $(BUILD_DIR)/ccflutter
-MPI_BUILD_DIR ?= build-mpi
+# The MPI variant reuses the main build: only src/study/mpi_runner.cpp recompiles.
+MPI_BUILD_DIR ?= $(BUILD_DIR)
 BENCH_REPETITIONS ?= 3
 BENCH_ARGS ?=
 
