@@ -10,10 +10,9 @@ packages=(
   libopenmpi-dev openmpi-bin libbenchmark-dev
   python3-h5py python3-numpy python3-matplotlib
 )
-# Optional extras for the hardening CI stage (clang for libFuzzer and sanitizers).
-if [ "${CCFLUTTER_DEPS_EXTRA:-}" = "1" ]; then
-  packages+=(clang libclang-rt-14-dev)
-fi
+# The hardening stages of .ci/run (scripts/ci_hardening.sh): clang and its runtimes for libFuzzer,
+# llvm for llvm-symbolizer (readable sanitizer stacks).
+packages+=(clang libclang-rt-14-dev llvm)
 
 missing=()
 for p in "${packages[@]}"; do

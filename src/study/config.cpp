@@ -156,6 +156,7 @@ class MapReader {
   }
 
   void missing(const std::string& key, const std::string& what) {
+    if (bad_) return;  // the map itself was reported: its keys are not missing, it is wrong
     d_.error(location(), child(path_, key), fmt::format("missing required key; {}", what));
   }
 
@@ -304,6 +305,8 @@ std::vector<double> read_velocity(const Value& v, const std::string& path, Diagn
     speeds.back() = stop;
     return speeds;
   }
+  if (std::any_of(speeds.begin(), speeds.end(), [](double x) { return std::isnan(x); }))
+    return speeds;  // an invalid airspeed was reported: do not also call the list unordered
   for (std::size_t i = 1; i < speeds.size(); ++i)
     if (!(speeds[i] > speeds[i - 1])) {
       d.error(v.items()[i].location(), fmt::format("{}[{}]", path, i),
@@ -333,7 +336,11 @@ aero::Airfoil read_airfoil(const Value* v, const std::string& path, const Source
       d.error(f->location(), path + ".file", "must be a file path");
     } else {
       const std::string resolved = resolve_relative(f->text(), f->location());
-      if (!fs::is_regular_file(resolved)) {
+      if (fs::is_directory(resolved)) {
+        d.error(f->location(), path + ".file",
+                fmt::format("airfoil table '{}' is a directory ('{}'), not a table file",
+                            f->text(), resolved));
+      } else if (!fs::is_regular_file(resolved)) {
         d.error(f->location(), path + ".file",
                 fmt::format("airfoil table '{}' not found (looked for '{}'; paths are relative to "
                             "the file that names them)",
@@ -471,7 +478,7 @@ void read_wing(MapReader& r, stability::CaseDefinition& c, InputCache& cache, Di
   c.structural_damping =
       r.number("structural_damping", 0.0, Check::NonNegative, "zeta_s, fraction of critical");
   c.airfoil = read_airfoil(r.take("airfoil"), r.path() + ".airfoil", r.location(), cache, d, files,
-                           true);
+                           !r.bad());
   c.blowing = read_blowing(r.take("blowing"), r.path() + ".blowing", r.location(), d);
   w.point_masses = read_point_masses(r.take("point_masses"), r.path() + ".point_masses",
                                      w.semispan, d);
@@ -745,6 +752,7 @@ std::shared_ptr<const aero::AirfoilTable> parse_airfoil_table(const Value& tree,
   t->mach = read_grid(r, "mach", d);
   t->cmu = read_grid(r, "cmu", d);
   const bool three_d = t->alpha.size() > 1;
+  const bool grids_ok = d.list().size() == before;  // cells are checked against valid grids
   std::vector<std::size_t> sizes;
   if (three_d) sizes.push_back(t->alpha.size());
   sizes.push_back(t->mach.size());
@@ -753,7 +761,7 @@ std::shared_ptr<const aero::AirfoilTable> parse_airfoil_table(const Value& tree,
     const Value* v = r.take(column);
     auto& out = std::string(column) == "lift_slope" ? t->lift_slope : t->moment_slope;
     if (!v) r.missing(column, three_d ? "[alpha][mach][cmu] per rad" : "[mach][cmu] per rad");
-    else if (d.list().size() == before) read_cells(*v, column, sizes, 0, out, d);
+    else if (grids_ok) read_cells(*v, column, sizes, 0, out, d);
   }
   r.finish();
   if (d.list().size() == before)

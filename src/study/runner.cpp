@@ -1,7 +1,11 @@
 #include "ccflutter/study/runner.hpp"
 
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -9,6 +13,7 @@
 #include <future>
 #include <map>
 #include <mutex>
+#include <regex>
 #include <sstream>
 #include <thread>
 
@@ -66,6 +71,73 @@ void write_manifest(const std::string& path, const std::map<std::string, std::st
     if (!out) throw IoError(fmt::format("cannot write '{}'", tmp));
   }
   fs::rename(tmp, path);
+}
+
+/// An exclusive lock on a study's manifest for its read-modify-write: two runs of one study on
+/// one cache then both keep their ids (without it the later rename drops the other's).
+class ManifestLock {
+ public:
+  explicit ManifestLock(const std::string& manifest) {
+    fs::create_directories(fs::path(manifest).parent_path());
+    fd_ = ::open((manifest + ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ >= 0) ::flock(fd_, LOCK_EX);  // best effort: a folder without locks still works
+  }
+  ~ManifestLock() {
+    if (fd_ >= 0) ::close(fd_);  // releases the lock
+  }
+  ManifestLock(const ManifestLock&) = delete;
+  ManifestLock& operator=(const ManifestLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+// ---- temporaries left by killed runs ---------------------------------------------------------
+
+// A "<name>.tmp.<pid>" file (io::atomic_write, write_manifest) is stale when its process no
+// longer runs on this host and nobody has written it for a while. The age guards writes of other
+// hosts sharing the folder (their pids mean nothing here); a write touches its file constantly.
+constexpr auto kStaleTemporaryAge = std::chrono::minutes(10);
+
+bool process_alive(long pid) {
+  return pid > 0 && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM);
+}
+
+/// Remove the stale temporaries in `dir` whose final name satisfies `ours`; how many.
+int remove_stale_temporaries(const fs::path& dir,
+                             const std::function<bool(const std::string&)>& ours) {
+  static const std::regex temporary(R"((.+)\.tmp\.([0-9]{1,9}))");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return 0;
+  int removed = 0;
+  const auto now = fs::file_time_type::clock::now();
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    std::smatch m;
+    const std::string name = it->path().filename().string();
+    if (!std::regex_match(name, m, temporary) || !ours(m[1]) || process_alive(std::stol(m[2])))
+      continue;
+    std::error_code e;
+    const auto written = fs::last_write_time(it->path(), e);
+    if (e || now - written < kStaleTemporaryAge || !it->is_regular_file(e)) continue;
+    removed += fs::remove(it->path(), e) ? 1 : 0;
+  }
+  return removed;
+}
+
+/// Clean what killed runs left in the cache folder, its manifests and beside the output file.
+void remove_stale_temporaries(const RunOptions& options) {
+  if (!options.cache_dir.empty()) {
+    const auto entry = [](const std::string& n) { return fs::path(n).extension() == ".h5"; };
+    remove_stale_temporaries(options.cache_dir, entry);
+    const auto manifest = [](const std::string& n) { return fs::path(n).extension() == ".tsv"; };
+    remove_stale_temporaries(fs::path(options.cache_dir) / "manifests", manifest);
+  }
+  if (!options.output.empty()) {
+    const fs::path out(options.output);
+    const std::string final_name = out.filename().string();
+    remove_stale_temporaries(out.has_parent_path() ? out.parent_path() : fs::path("."),
+                             [&](const std::string& n) { return n == final_name; });
+  }
 }
 
 std::string yaml_text(const Value& v) { return v.is_scalar() ? v.text() : canonical(v); }
@@ -160,6 +232,7 @@ RunReport run_study_with(const LoadedStudy& study, const std::vector<PlannedCase
                          const CaseExecutor& executor) {
   RunReport report;
   report.cases = static_cast<int>(plan.size());
+  remove_stale_temporaries(options);
   std::vector<std::optional<io::ResultCase>> results(plan.size());
   std::vector<std::size_t> to_run;
 
@@ -172,6 +245,9 @@ RunReport run_study_with(const LoadedStudy& study, const std::vector<PlannedCase
     }
     try {
       io::ResultCase entry = io::read_case_entry(cache_entry_path(options.cache_dir, p.key));
+      if (entry.key != p.key)  // a valid entry of another case copied or renamed here
+        throw io::ResultFileError(fmt::format("{}: holds the case of key {}",
+                                              cache_entry_path(options.cache_dir, p.key), entry.key));
       results[i] = make_result_case(study.study.cases[p.index], p.key, std::move(entry.result));
       ++report.cached;
     } catch (const std::exception& e) {
@@ -233,6 +309,7 @@ RunReport run_study_with(const LoadedStudy& study, const std::vector<PlannedCase
   write(file);
   if (!options.cache_dir.empty()) {
     const std::string path = manifest_path(options.cache_dir, study.study.name);
+    const ManifestLock lock(path);
     auto ids = read_manifest(path);
     for (const auto& c : file.cases)
       if (c.result.status == stability::CaseStatus::Ok) ids[c.id] = c.key;

@@ -42,6 +42,11 @@ std::pair<std::string, Value> parse_assignment(const std::string& assignment) {
     throw InputError(Diagnostic{"", 0, 0, "--set",
                                 fmt::format("'{}' must have the form key.path=value", assignment)});
   const std::string key = assignment.substr(0, eq);
+  if (key.front() == '.' || key.back() == '.' || key.find("..") != std::string::npos)
+    throw InputError(Diagnostic{"", 0, 0, "--set",
+                                fmt::format("'{}': the key path '{}' has an empty part; write "
+                                            "keys joined by single dots, e.g. wing.chord=3",
+                                            assignment, key)});
   Value v = parse_yaml(assignment.substr(eq + 1), "--set " + assignment);
   // The origin "--set ..." is not a file a path could be relative to: use the working directory.
   const bool is_file_key = key == "file" || (key.size() > 5 && key.rfind(".file") == key.size() - 5);
@@ -215,6 +220,12 @@ class Resolver {
       for (auto it = loop; it != chain_.end(); ++it) shown.push_back(it->shown);
       shown.push_back(path);
       d_.error(name.location(), "base", fmt::format("cycle of base files: {}", join(shown, " -> ")));
+      return Value::map();
+    }
+    if (fs::is_directory(path)) {
+      d_.error(name.location(), "base",
+               fmt::format("base file '{}' is a directory ('{}'), not a config or study file",
+                           name.text(), path));
       return Value::map();
     }
     if (!fs::is_regular_file(path)) {

@@ -5,11 +5,14 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <limits>
 #include <regex>
 #include <sstream>
 
 #include <fmt/format.h>
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 namespace ccflutter::study {
@@ -99,10 +102,32 @@ bool Value::erase(const std::string& key) {
   return true;
 }
 
+namespace {
+
+// A scalar as shown in a message: control characters escaped, long text cut (at a UTF-8
+// character boundary), so that binary garbage or a huge scalar gives a readable line.
+std::string shown_text(const std::string& text) {
+  constexpr std::size_t kMaxShown = 60;
+  std::size_t end = std::min(text.size(), kMaxShown);
+  while (end < text.size() && end > 0 && (static_cast<unsigned char>(text[end]) & 0xC0) == 0x80)
+    --end;
+  std::string out;
+  for (std::size_t i = 0; i < end; ++i) {
+    const unsigned char ch = static_cast<unsigned char>(text[i]);
+    if (ch < 0x20 || ch == 0x7f) out += fmt::format("\\x{:02x}", ch);
+    else out += static_cast<char>(ch);
+  }
+  if (end < text.size()) out += fmt::format("... ({} bytes)", text.size());
+  return out;
+}
+
+}  // namespace
+
 std::string Value::kind_name() const {
   switch (kind_) {
     case Kind::Null: return "null";
-    case Kind::Scalar: return as_number() ? "a number" : fmt::format("the text '{}'", text_);
+    case Kind::Scalar:
+      return as_number() ? "a number" : fmt::format("the text '{}'", shown_text(text_));
     case Kind::Sequence: return "a list";
     case Kind::Map: return "a map";
   }
@@ -114,7 +139,10 @@ std::string Value::kind_name() const {
 namespace {
 
 // Alias expansion can blow a small file up exponentially ("billion laughs"): cap the tree.
-constexpr std::size_t kMaxNodes = 4'000'000;
+// The largest real input, the CC17 airfoil table, has about 40 000 nodes.
+constexpr std::size_t kMaxNodes = 1'000'000;
+// yaml-cpp parses about 1.5 MB/s of small scalars: a bigger file is a mistake, not an input.
+constexpr std::size_t kMaxFileBytes = 8u << 20;
 
 struct Converter {
   std::shared_ptr<const std::string> file;
@@ -172,6 +200,11 @@ Value parse_yaml(const std::string& text, const std::string& origin) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    const SourceLocation loc = c.at(e.mark);
+    throw InputError(Diagnostic{origin, loc.line, loc.column, "",
+                                fmt::format("not valid YAML: nested too deeply (the limit is {} levels)",
+                                            e.depth())});
   } catch (const YAML::Exception& e) {
     const SourceLocation loc = c.at(e.mark);
     throw InputError(Diagnostic{origin, loc.line, loc.column, "",
@@ -184,18 +217,33 @@ Value parse_yaml(const std::string& text, const std::string& origin) {
 }
 
 std::string read_file(const std::string& path) {
+  return read_file(path, std::numeric_limits<std::size_t>::max());
+}
+
+std::string read_file(const std::string& path, std::size_t max_bytes) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw IoError(fmt::format("cannot read '{}': is a directory, not a file", path));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError(fmt::format("cannot open '{}': {}", path, std::strerror(errno)));
-  std::ostringstream s;
-  s << in.rdbuf();
+  // Read in blocks up to the limit: a device such as /dev/zero has no size and no end.
+  std::string text;
+  char block[1 << 16];
+  while (in.read(block, sizeof block) || in.gcount() > 0) {
+    text.append(block, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > max_bytes)
+      throw IoError(fmt::format("'{}' is too large to be a config, study or airfoil table "
+                                "(more than {} MiB)",
+                                path, max_bytes >> 20));
+  }
   if (in.bad()) throw IoError(fmt::format("cannot read '{}'", path));
-  return s.str();
+  return text;
 }
 
 Value load_yaml_file(const std::string& path) {
   std::string text;
   try {
-    text = read_file(path);
+    text = read_file(path, kMaxFileBytes);
   } catch (const IoError& e) {
     throw InputError(Diagnostic{path, 0, 0, "", e.what()});
   }

@@ -216,6 +216,24 @@ TEST_CASE("a truncated file, random bytes and foreign HDF5 files give ResultFile
       read_result_file((dir / "future.h5").string()),
       Catch::Contains("schema_version '2.0' is not supported") && Catch::Contains("reads 1.x"));
 
+  for (const char* schema : {"ccflutter", "ccflutter-case"}) {
+    h5::File past = h5::File::create((dir / "past.h5").string());
+    past.write_attribute("schema", schema);
+    past.write_attribute("schema_version", "0.9");
+    past.close();
+    std::string message;
+    try {
+      if (std::string(schema) == "ccflutter") read_result_file((dir / "past.h5").string());
+      else read_case_entry((dir / "past.h5").string());
+    } catch (const ResultFileError& e) {
+      message = e.what();
+    }
+    INFO(schema);
+    CHECK_THAT(message, Catch::Contains("past.h5") &&
+                            Catch::Contains("schema_version '0.9' is not supported") &&
+                            Catch::Contains("reads 1.x"));
+  }
+
   write_case_entry((dir / "entry.h5").string(), synthetic_result_file().cases[0]);
   CHECK_THROWS_WITH(read_result_file((dir / "entry.h5").string()),
                     Catch::Contains("run-cache case entry"));

@@ -85,6 +85,8 @@ Value parse_yaml(const std::string& text, const std::string& origin);
 Value load_yaml_file(const std::string& path);
 /// Read a whole file into memory (throws IoError).
 std::string read_file(const std::string& path);
+/// Read a whole file of at most `max_bytes` (throws IoError, also when it is longer).
+std::string read_file(const std::string& path, std::size_t max_bytes);
 
 /// Block-style YAML of a tree (deterministic, for provenance and resolved configs).
 std::string to_yaml(const Value& v);

@@ -1,0 +1,15 @@
+# Claim R8 (text): straight wing, high blowing, no tail. At the CG, fuselage mass and pitch
+# inertia have a negligible effect; moving the wing root away from the CG, in either direction,
+# improves stability.
+study: r08_mass_and_wing_position
+description: straight wing, high blowing, no tail; fuselage mass/inertia and wing position
+base: [../configs/baseline.yaml, ../configs/high_blowing.yaml]
+set:
+  tail: null
+sweep:
+  - zip:
+      wing.root_offset: [0, 0, 0, 0, 0, -3, -1.5, 1.5, 3, 6]
+      fuselage.pitch_inertia: [34237, 17118.5, 8559.25, 34237, 34237, 34237, 34237, 34237, 34237, 34237]
+      fuselage.mass: [427.7, 427.7, 427.7, 213.85, 106.925, 427.7, 427.7, 427.7, 427.7, 427.7]
+      label: [cg, cg_inertia_0.5, cg_inertia_0.25, cg_mass_0.5, cg_mass_0.25,
+              fwd_3, fwd_1.5, aft_1.5, aft_3, aft_6]

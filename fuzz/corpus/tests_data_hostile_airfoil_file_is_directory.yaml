@@ -1,0 +1,3 @@
+# expect: 3:24: wing.airfoil.file: airfoil table 'airfoils' is a directory ('tests/data/hostile/airfoils'), not a table 
+base: ../../../configs/baseline.yaml
+wing: {airfoil: {file: airfoils}}

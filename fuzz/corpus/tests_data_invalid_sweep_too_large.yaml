@@ -1,0 +1,17 @@
+# expect: 11:10: wing.sweep: |sweep| must be < 80 deg, got 85
+units: US
+model: cantilever
+flight:
+  altitude: 0
+  velocity: {start: 100, stop: 500, num: 5}
+  alpha: 0
+wing:
+  semispan: 30
+  chord: 3
+  sweep: 85
+  mass_per_length: 0.6416
+  inertia_per_length: 0.7218
+  EI: 1.494e+7
+  GJ: 9.354e+6
+  elements: 8
+  airfoil: {lift_slope: 6.283, aero_center: 0.25}

@@ -1,0 +1,3 @@
+# a -> b -> a
+base: cycle_b.yaml
+wing: {chord: 4}

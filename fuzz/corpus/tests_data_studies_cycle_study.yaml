@@ -1,0 +1,2 @@
+study: cycle
+base: cycle_a.yaml

@@ -1,0 +1,2 @@
+- airfoil_table: table_list
+- mach: [0.03, 0.5]

@@ -1,0 +1,2 @@
+# expect: 2:7: base: base file 'airfoils' is a directory ('tests/data/hostile/airfoils'), not a config or study file
+base: airfoils

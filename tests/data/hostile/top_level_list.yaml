@@ -1,0 +1,3 @@
+# expect: 2:1: a config or study file must be a map of keys, got a list
+- units: US
+- model: aircraft

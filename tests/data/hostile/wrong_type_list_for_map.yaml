@@ -1,0 +1,3 @@
+# expect: 3:7: wing: must be a map of keys, got a list
+base: ../../../configs/baseline.yaml
+wing: [1, 2, 3]
