@@ -191,8 +191,8 @@ NewtonRoot newton(const RationalForm& form, Complex p0, const VectorXcd& z0, boo
 
 NewtonRoot newton_root(const RationalForm& form, std::complex<double> p0, const Eigen::VectorXcd& z0,
                        bool real_root, double max_move, int max_iterations) {
+  // Stack storage for the usual few modes; heap beyond.
   if (form.modes() <= 8) return newton<8>(form, p0, z0, real_root, max_move, max_iterations);
-  if (form.modes() <= 24) return newton<24>(form, p0, z0, real_root, max_move, max_iterations);
   return newton<Eigen::Dynamic>(form, p0, z0, real_root, max_move, max_iterations);
 }
 
