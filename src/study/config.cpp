@@ -782,7 +782,7 @@ std::string InputCache::content_hash(const std::string& path) {
   }
   std::string text;
   try {
-    text = read_file(path);
+    text = read_file(path, kMaxInputFileBytes);  // the table is parsed next, with this limit
   } catch (const IoError& e) {
     throw InputError(Diagnostic{path, 0, 0, "", e.what()});
   }

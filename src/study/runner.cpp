@@ -51,6 +51,16 @@ std::string manifest_path(const std::string& cache_dir, const std::string& study
   return (fs::path(cache_dir) / "manifests" / (study + ".tsv")).string();
 }
 
+/// Create a folder (and its parents); an unusable path (a file, no permission) is an IoError that
+/// names it, not an internal error.
+void make_folder(const fs::path& dir, const char* what) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir))
+    throw IoError(fmt::format("cannot create the {} folder '{}': {}", what, dir.string(),
+                              ec ? ec.message() : "a file of that name exists"));
+}
+
 std::map<std::string, std::string> read_manifest(const std::string& path) {
   std::map<std::string, std::string> ids;
   std::ifstream in(path);
@@ -63,7 +73,7 @@ std::map<std::string, std::string> read_manifest(const std::string& path) {
 }
 
 void write_manifest(const std::string& path, const std::map<std::string, std::string>& ids) {
-  fs::create_directories(fs::path(path).parent_path());
+  make_folder(fs::path(path).parent_path(), "cache manifest");
   const std::string tmp = fmt::format("{}.tmp.{}", path, ::getpid());
   {
     std::ofstream out(tmp);
@@ -78,7 +88,7 @@ void write_manifest(const std::string& path, const std::map<std::string, std::st
 class ManifestLock {
  public:
   explicit ManifestLock(const std::string& manifest) {
-    fs::create_directories(fs::path(manifest).parent_path());
+    make_folder(fs::path(manifest).parent_path(), "cache manifest");
     fd_ = ::open((manifest + ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (fd_ >= 0) ::flock(fd_, LOCK_EX);  // best effort: a folder without locks still works
   }
@@ -232,6 +242,10 @@ RunReport run_study_with(const LoadedStudy& study, const std::vector<PlannedCase
                          const CaseExecutor& executor) {
   RunReport report;
   report.cases = static_cast<int>(plan.size());
+  // Fail before computing anything when the output could never be written.
+  if (!options.output.empty() && fs::is_directory(options.output))
+    throw IoError(fmt::format("cannot write the result file '{}': it is a directory",
+                              options.output));
   remove_stale_temporaries(options);
   std::vector<std::optional<io::ResultCase>> results(plan.size());
   std::vector<std::size_t> to_run;
@@ -276,7 +290,7 @@ RunReport run_study_with(const LoadedStudy& study, const std::vector<PlannedCase
   const auto write = [&](const io::ResultFile& file) {
     if (options.output.empty()) return;
     if (fs::path(options.output).has_parent_path())
-      fs::create_directories(fs::path(options.output).parent_path());
+      make_folder(fs::path(options.output).parent_path(), "output");
     io::write_result_file(options.output, file);
   };
   const auto checkpoint = [&] {
@@ -286,7 +300,7 @@ RunReport run_study_with(const LoadedStudy& study, const std::vector<PlannedCase
   };
 
   // The single writer: cache entries as results arrive.
-  if (!options.cache_dir.empty()) fs::create_directories(options.cache_dir);
+  if (!options.cache_dir.empty()) make_folder(options.cache_dir, "cache");
   executor(to_run, [&](ComputedCase done) {
     const auto& p = plan.at(done.slot);
     if (results[done.slot]) return;  // delivered twice: keep the first

@@ -141,8 +141,7 @@ namespace {
 // Alias expansion can blow a small file up exponentially ("billion laughs"): cap the tree.
 // The largest real input, the CC17 airfoil table, has about 40 000 nodes.
 constexpr std::size_t kMaxNodes = 1'000'000;
-// yaml-cpp parses about 1.5 MB/s of small scalars: a bigger file is a mistake, not an input.
-constexpr std::size_t kMaxFileBytes = 8u << 20;
+
 
 struct Converter {
   std::shared_ptr<const std::string> file;
@@ -243,7 +242,7 @@ std::string read_file(const std::string& path, std::size_t max_bytes) {
 Value load_yaml_file(const std::string& path) {
   std::string text;
   try {
-    text = read_file(path, kMaxFileBytes);
+    text = read_file(path, kMaxInputFileBytes);
   } catch (const IoError& e) {
     throw InputError(Diagnostic{path, 0, 0, "", e.what()});
   }

@@ -255,3 +255,22 @@ TEST_CASE("summary, compare and merge of garbage or truncated HDF5 exit 2 naming
   }
   fs::remove_all(dir);
 }
+
+TEST_CASE("an unusable output or cache path is an I/O error (exit 3) named before computing",
+          "[study][cli][hostile]") {
+  const auto dir = temp_dir("hostile_outputs");
+  const std::string run = "run configs/baseline.yaml -q --set 'flight.velocity=[100, 200]' ";
+  auto r = run_cli(run + "--no-cache -o " + quoted(dir), kTimeout);
+  CHECK(r.signal == 0);
+  CHECK(r.exit_code == 3);
+  CHECK(r.err.find("cannot write the result file '" + dir.string() + "': it is a directory") !=
+        std::string::npos);
+  r = run_cli(run + "--cache /dev/null -o " + quoted(dir / "out.h5"), kTimeout);
+  CHECK(r.exit_code == 3);
+  CHECK(r.err.find("cannot create the cache folder '/dev/null'") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "out.h5"));
+  r = run_cli("airfoil /dev/zero --mach 0.3 --cmu 0", kTimeout);
+  check_rejected(r);
+  CHECK(r.err.find("'/dev/zero' is too large") != std::string::npos);
+  fs::remove_all(dir);
+}

@@ -85,6 +85,9 @@ Value parse_yaml(const std::string& text, const std::string& origin);
 Value load_yaml_file(const std::string& path);
 /// Read a whole file into memory (throws IoError).
 std::string read_file(const std::string& path);
+/// Largest config, study or airfoil table file read [bytes]: yaml-cpp parses about 1.5 MB/s of
+/// small scalars, so a bigger file is a mistake (or a device such as /dev/zero), not an input.
+constexpr std::size_t kMaxInputFileBytes = std::size_t{8} << 20;
 /// Read a whole file of at most `max_bytes` (throws IoError, also when it is longer).
 std::string read_file(const std::string& path, std::size_t max_bytes);
 
