@@ -22,23 +22,6 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-[[noreturn]] void bad_option(const std::string& option, const std::string& message) {
-  throw InputError(Diagnostic{"", 0, 0, option, message});
-}
-
-/// A finite number, the whole of `text`; otherwise an input error naming the option.
-double parse_number(const std::string& option, const std::string& text, const std::string& allowed) {
-  const char* begin = text.c_str();
-  char* end = nullptr;
-  const double v = text.empty() || std::isspace(static_cast<unsigned char>(text[0]))
-                       ? 0.0
-                       : std::strtod(begin, &end);
-  if (end == nullptr || end != begin + text.size() || !std::isfinite(v)) {
-    bad_option(option, fmt::format("'{}' is not a number; allowed: {}", text, allowed));
-  }
-  return v;
-}
-
 /// Comma-separated numbers; several occurrences of the option are joined.
 std::vector<double> parse_list(const std::string& option, const std::vector<std::string>& texts,
                                const std::string& allowed) {

@@ -26,6 +26,12 @@ bool register_command(int order, CommandFactory factory);
 /// The registered factories, sorted by order.
 std::vector<CommandFactory> registered_commands();
 
+/// An invalid command-line option (exit code 2).
+[[noreturn]] void bad_option(const std::string& option, const std::string& message);
+
+/// A finite number, the whole of `text`; otherwise an input error naming the option.
+double parse_number(const std::string& option, const std::string& text, const std::string& allowed);
+
 /// Run `body`, mapping exceptions to exit codes and printing them to stderr.
 int guarded(const std::function<int()>& body);
 

@@ -1,10 +1,15 @@
 // ccflutter: aeroelastic stability (flutter) studies of aircraft with circulation-control wings.
 #include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
 #include <iostream>
 
 #include "commands.hpp"
 #include "ccflutter/core/error.hpp"
 #include "ccflutter/core/version.hpp"
+
+#include <fmt/format.h>
 
 namespace ccflutter::cli {
 
@@ -26,6 +31,23 @@ std::vector<CommandFactory> registered_commands() {
   std::vector<CommandFactory> out;
   for (const auto& [order, f] : r) out.push_back(f);
   return out;
+}
+
+void bad_option(const std::string& option, const std::string& message) {
+  throw InputError(Diagnostic{"", 0, 0, option, message});
+}
+
+/// A finite number, the whole of `text`; otherwise an input error naming the option.
+double parse_number(const std::string& option, const std::string& text, const std::string& allowed) {
+  const char* begin = text.c_str();
+  char* end = nullptr;
+  const double v = text.empty() || std::isspace(static_cast<unsigned char>(text[0]))
+                       ? 0.0
+                       : std::strtod(begin, &end);
+  if (end == nullptr || end != begin + text.size() || !std::isfinite(v)) {
+    bad_option(option, fmt::format("'{}' is not a number; allowed: {}", text, allowed));
+  }
+  return v;
 }
 
 int guarded(const std::function<int()>& body) {
