@@ -26,7 +26,8 @@ find_package(OpenSSL REQUIRED)            # SHA-256 for case keys and file conte
 find_package(nlohmann_json 3 REQUIRED)   # JSON output (summary --json, modes --json, ...)
 
 if(CCFLUTTER_SANITIZE)
-  add_compile_options(-fsanitize=${CCFLUTTER_SANITIZE} -fno-omit-frame-pointer -g)
+  # -g1: line tables are all a sanitizer report needs, and they compile much faster than -g.
+  add_compile_options(-fsanitize=${CCFLUTTER_SANITIZE} -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=${CCFLUTTER_SANITIZE})
 endif()
 
@@ -152,7 +153,7 @@ if(CCFLUTTER_FUZZ)
   target_compile_features(fuzz_config PRIVATE cxx_std_17)
   target_include_directories(fuzz_config PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
   set(fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
-  target_compile_options(fuzz_config PRIVATE ${fuzz_flags} -fno-omit-frame-pointer -g)
+  target_compile_options(fuzz_config PRIVATE ${fuzz_flags} -fno-omit-frame-pointer -g1)
   target_link_options(fuzz_config PRIVATE ${fuzz_flags})
   target_link_libraries(fuzz_config PRIVATE Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
                         yaml-cpp OpenSSL::Crypto)

@@ -14,9 +14,10 @@ cd "$(dirname "$0")/.."
 
 JOBS=${JOBS:-$(nproc 2>/dev/null || echo 2)}
 FUZZ_SECONDS=${FUZZ_SECONDS:-60}
-# -O1: sanitizer builds compile much faster than at -O2 and still run the tests in reasonable time.
-SANITIZER_CMAKE=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g"
-                 "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g")
+# -O1 -g1 (assertions on): sanitizer builds compile much faster than at -O2 -g and still run the
+# tests in reasonable time; line tables are enough for the reports' stacks.
+SANITIZER_CMAKE=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1"
+                 "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1")
 UNIT_TESTS=(test_core test_structure test_aero test_stability test_study test_io)
 timings=()
 

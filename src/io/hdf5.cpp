@@ -786,9 +786,12 @@ Dataset Group::write_table(const std::string& name, const Table& table,
 
 // ---------------------------------------------------------------------------------- File
 
-File File::create(const std::string& path) {
+File File::create(const std::string& path, std::size_t user_block) {
   silence_hdf5();
   Handle fcpl = untimed_plist(H5P_FILE_CREATE);  // the root group, too, without times
+  // Bytes before the superblock that HDF5 skips (a power of two >= 512): room for a seal.
+  if (user_block > 0 && H5Pset_userblock(fcpl.get(), user_block) < 0)
+    fail_file(path, "cannot reserve a user block");
   Handle fapl = make_plist(H5P_FILE_ACCESS);
   // Pinned format (1.8 objects, readable by HDF5 >= 1.8): output does not change with the
   // library's defaults. Strong close: close() really flushes and closes everything.

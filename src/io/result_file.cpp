@@ -9,6 +9,7 @@
 #include <cstring>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <regex>
 #include <set>
@@ -448,16 +449,66 @@ void sync_path(const std::string& path, int flags, bool required) {
     throw IoError(fmt::format("cannot fsync '{}': {}", path, std::strerror(error)));
 }
 
-// Write through `body` to "<path>.tmp.<pid>", fsync, rename over `path`: a crash never leaves a
-// truncated file under the final name.
+// ------------------------------------------------------------------ the seal
+
+// Every file written here starts with a 512-byte HDF5 user block holding the SHA-256 of the rest
+// of the file. It is checked before HDF5 parses the file: libhdf5 1.10 can crash on some damage
+// (a flipped length of a variable-length string makes H5HG_read copy far past its buffer), so a
+// damaged or truncated cache entry or result file of ours must never reach its parser. Files
+// without a seal (written before it, or by other programs) are parsed as they are.
+constexpr std::size_t kUserBlock = 512;
+constexpr std::string_view kSealTag = "ccflutter-sha256:";
+
+std::string read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw IoError(fmt::format("cannot read '{}': {}", path, std::strerror(errno)));
+  return bytes;
+}
+
+void seal(const std::string& path) {
+  const std::string bytes = read_bytes(path);
+  if (bytes.size() < kUserBlock) throw IoError(fmt::format("'{}': no user block", path));
+  std::string block = std::string(kSealTag) +
+                      sha256_hex(std::string_view(bytes).substr(kUserBlock)) + "\n";
+  block.resize(kUserBlock, '\0');
+  std::fstream out(path, std::ios::binary | std::ios::in | std::ios::out);
+  out.write(block.data(), static_cast<std::streamsize>(block.size()));
+  out.close();
+  if (!out) throw IoError(fmt::format("cannot seal '{}': {}", path, std::strerror(errno)));
+}
+
+void check_seal(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return;  // h5::File::open says what it is
+  std::string head(kSealTag.size(), '\0');
+  {
+    std::ifstream in(path, std::ios::binary);
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    if (in.gcount() != static_cast<std::streamsize>(head.size()) || head != kSealTag) return;
+  }
+  const std::string bytes = read_bytes(path);
+  const std::size_t digest = kSealTag.size();
+  const std::string stored = bytes.substr(digest, 64);
+  const std::string actual =
+      bytes.size() >= kUserBlock ? sha256_hex(std::string_view(bytes).substr(kUserBlock)) : "";
+  if (stored != actual)
+    throw ResultFileError(fmt::format(
+        "{}: corrupted or truncated file: checksum sha256:{} sealed, content has sha256:{}", path,
+        stored, actual.empty() ? "(shorter than its user block)" : actual));
+}
+
+// Write through `body` to "<path>.tmp.<pid>", seal, fsync, rename over `path`: a crash never
+// leaves a truncated file under the final name.
 void atomic_write(const std::string& path, const std::function<void(const h5::File&)>& body) {
   const std::string tmp = fmt::format("{}.tmp.{}", path, ::getpid());
   try {
     {
-      h5::File f = h5::File::create(tmp);
+      h5::File f = h5::File::create(tmp, kUserBlock);
       body(f);
       f.close();
     }
+    seal(tmp);
     sync_path(tmp, O_RDONLY, true);
     if (std::rename(tmp.c_str(), path.c_str()) != 0)
       throw IoError(fmt::format("cannot rename '{}' to '{}': {}", tmp, path, std::strerror(errno)));
@@ -498,6 +549,7 @@ void write_result_file(const std::string& path, const ResultFile& file) {
 
 ResultFile read_result_file(const std::string& path) {
   return reading(path, [&] {
+    check_seal(path);
     h5::File f = h5::File::open(path);
     check_schema(f, kResultSchema);
     ResultFile rf;
@@ -530,6 +582,7 @@ void write_case_entry(const std::string& path, const ResultCase& c) {
 
 ResultCase read_case_entry(const std::string& path) {
   return reading(path, [&] {
+    check_seal(path);
     h5::File f = h5::File::open(path);
     check_schema(f, kCaseEntrySchema);
     Group p = f.open_group("parameters");

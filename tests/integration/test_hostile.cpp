@@ -239,20 +239,34 @@ TEST_CASE("summary, compare and merge of garbage or truncated HDF5 exit 2 naming
   }
   CHECK_FALSE(fs::exists(dir / "merged.h5"));
 
-  // Flipped bytes: metadata damage is detected (exit 2, the file named); damage in raw data may
-  // read back as other numbers (exit 0, result files carry no data checksum). Never a crash.
+  // Flipped bytes in a file this build wrote: its seal (a SHA-256 of the file in the HDF5 user
+  // block) refuses it before libhdf5 parses it (libhdf5 1.10 can crash on some such damage).
+  const fs::path sealed = dir / "sealed.h5";
+  REQUIRE(run_cli("run configs/baseline.yaml -q --no-cache --set 'flight.velocity=[100, 200]' -o " +
+                      quoted(sealed),
+                  60)
+              .exit_code == 0);
+  const std::string sealed_bytes = slurp(sealed.string());
+  REQUIRE(sealed_bytes.rfind("ccflutter-sha256:", 0) == 0);
   std::mt19937 rng(11);
-  for (int k = 0; k < 12; ++k) {
-    std::string damaged = bytes;
-    for (int i = 0; i < 8; ++i) damaged[rng() % damaged.size()] ^= static_cast<char>(1 + rng() % 255);
+  for (int k = 0; k < 16; ++k) {
+    std::string damaged = sealed_bytes;
+    for (int i = 0; i < 1 + k % 8; ++i)
+      damaged[512 + rng() % (damaged.size() - 512)] ^= static_cast<char>(1 + rng() % 255);
     const fs::path p = dir / ("flipped_" + std::to_string(k) + ".h5");
     write_bytes(p, damaged);
     const auto r = run_cli("summary --json " + quoted(p), kTimeout);
     INFO(p << "\nstderr:\n" << r.err);
-    CHECK(r.signal == 0);
-    CHECK((r.exit_code == 0 || r.exit_code == 2));
-    if (r.exit_code == 2) CHECK(r.err.find(p.string()) != std::string::npos);
+    check_rejected(r);
+    CHECK(r.err.find(p.string() + ": corrupted or truncated file: checksum") != std::string::npos);
   }
+  write_bytes(dir / "sealed_truncated.h5", sealed_bytes.substr(0, sealed_bytes.size() - 1));
+  const auto r = run_cli("compare " + quoted(sealed) + " " + quoted(dir / "sealed_truncated.h5"));
+  check_rejected(r);
+  CHECK(r.err.find("sealed_truncated.h5: corrupted or truncated file") != std::string::npos);
+  // Unsealed files (the committed baselines predate the seal, or other programs' files) are
+  // parsed by libhdf5 as they are: truncation is detected above, but some byte damage can crash
+  // libhdf5 1.10 itself (H5HG_read), which no check of ours can prevent without the seal.
   fs::remove_all(dir);
 }
 

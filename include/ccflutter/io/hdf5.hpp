@@ -177,7 +177,7 @@ class Group : public Object {
 class File : public Group {
  public:
   /// Create (truncate) `path` for writing, with reproducible-output settings.
-  static File create(const std::string& path);
+  static File create(const std::string& path, std::size_t user_block = 0);
   /// Open an existing HDF5 file read-only; IoError if it is missing or not HDF5.
   static File open(const std::string& path);
   /// Flush and close, reporting any write error (the destructor closes silently).
