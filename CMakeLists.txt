@@ -102,7 +102,10 @@ if(CCFLUTTER_TESTS)
                             ${HDF5_C_LIBRARIES})
       target_include_directories(test_${layer} SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
       add_dependencies(test_${layer} ccflutter)
+      # --warn NoTests: a name ctest cannot pass back to Catch (CatchAddTests splits names at
+      # ';' and CMake lists group '[...]') must fail, not pass having run nothing.
       catch_discover_tests(test_${layer} TEST_PREFIX "${layer}: "
+                           EXTRA_ARGS --warn NoTests
                            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
                            PROPERTIES TIMEOUT 900)
     endif()

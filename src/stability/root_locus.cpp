@@ -51,7 +51,8 @@ RootLocus::RootLocus(const AeroelasticModel& model, std::vector<double> velociti
   while (t < 0) {
     // Quarter decades: the short period grows like sqrt(density) from zero, by 1.33 a step.
     t = std::min(0.0, t + kContinuationStep);
-    s = tracker_.advance(by_density, s, nullptr, t);
+    const auto form = rational_form(model_.modal_system(v0, std::pow(10.0, t)));
+    s = step(s, nullptr, t, *form, -1, by_density);
   }
   s.t = v0;
   {
@@ -66,7 +67,7 @@ RootLocus::RootLocus(const AeroelasticModel& model, std::vector<double> velociti
     const TrackState* before = k >= 2 ? &states_[k - 2] : nullptr;
     const ModalSystem system = model_.modal_system(velocities_[k]);
     const auto form = rational_form(system);
-    states_.push_back(step(states_[k - 1], before, velocities_[k], *form, -1));
+    states_.push_back(step(states_[k - 1], before, velocities_[k], *form, -1, eval_));
     parity_.push_back(stability::zero_crossing_sign(*form, velocities_[k], neutral_));
   }
 }
@@ -83,11 +84,11 @@ void RootLocus::polish(TrackState& s, const RationalForm& form) const {
 }
 
 TrackState RootLocus::step(const TrackState& prev, const TrackState* prev2, double v,
-                           const RationalForm& form, int mode) const {
+                           const RationalForm& form, int mode, const RootEvaluator& eval) const {
   if (fast_) {
     if (auto s = newton_step(prev, prev2, v, form, mode)) return std::move(*s);
   }
-  TrackState s = tracker_.advance(eval_, prev, prev2, v);
+  TrackState s = tracker_.advance(eval, prev, prev2, v);
   polish(s, form);
   return s;
 }
@@ -185,7 +186,7 @@ TrackedRoot RootLocus::at(int mode, double v) const {
   std::size_t k = it == velocities_.begin() ? 0 : static_cast<std::size_t>(it - velocities_.begin()) - 1;
   if (velocities_[k] == v) return states_[k].roots[mode];
   const TrackState* before = k >= 1 ? &states_[k - 1] : nullptr;
-  return step(states_[k], before, v, *rational_form(model_.modal_system(v)), mode).roots[mode];
+  return step(states_[k], before, v, *rational_form(model_.modal_system(v)), mode, eval_).roots[mode];
 }
 
 }  // namespace ccflutter::stability

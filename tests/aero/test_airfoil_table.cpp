@@ -162,7 +162,7 @@ TEST_CASE("Lookup outside the grid throws naming the value and range, or clamps"
   CHECK(lookup(t, 0.05, 3.0, 4.0).clamped);
 }
 
-TEST_CASE("A one-alpha table only answers at its alpha; several alphas interpolate linearly",
+TEST_CASE("A one-alpha table only answers at its alpha, several alphas interpolate linearly",
           "[aero]") {
   AirfoilTable t = synthetic({0.1, 0.5}, {0.0, 0.1}, [](double m, double c) { return m + c; });
   CHECK_NOTHROW(lookup(t, 0.2, 0.05, 4.0 + 1e-11));
@@ -303,7 +303,7 @@ TEST_CASE("Table problems name non-monotone grids, size mismatches, NaN cells, e
   CHECK_THROWS_AS(lookup(t, 0.2, 0.05, 4.0), Error);
 }
 
-TEST_CASE("Airfoil answers constant slopes or from its table; aero centre from the slopes",
+TEST_CASE("Airfoil answers constant slopes or from its table, aero centre from the slopes",
           "[aero]") {
   Airfoil constant;
   constant.lift_slope = 6.0;

@@ -164,7 +164,7 @@ TEST_CASE("Leishman initial values are piston theory and steady limits are exact
   }
 }
 
-TEST_CASE("Leishman rejects Mach numbers outside [0.05, 0.95) with a clear message", "[aero]") {
+TEST_CASE("Leishman rejects Mach numbers outside 0.05 to 0.95 with a clear message", "[aero]") {
   const SectionAirfoil airfoil;
   try {
     section_state_space(AeroModel::Leishman, airfoil, {13.6, 0.04, 3.0, 0.0023769});
@@ -199,7 +199,7 @@ TEST_CASE("Wagner model matches the Jones approximation of the Wagner function",
   }
 }
 
-TEST_CASE("Wagner transfer functions are within 2.5 % of Theodorsen for k in (0, 1]", "[aero]") {
+TEST_CASE("Wagner transfer functions are within 2.5 % of Theodorsen for 0 < k <= 1", "[aero]") {
   const SectionAirfoil flat_plate;  // 2 pi, x_ac = 1/4
   std::vector<double> ks{0.001, 0.005, 0.01, 0.02, 0.05};
   for (int n = 1; n <= 20; ++n) ks.push_back(0.05 * n);

@@ -36,7 +36,7 @@ TEST_CASE("With the EA at the quarter chord the phi_dot term of alpha vanishes",
   CHECK(k_aft.K1(0, 2) == Approx(-(1.5 / 300.0) * 0.9).epsilon(1e-15));
 }
 
-TEST_CASE("Sweep enters alpha as -w' tan(sweep); rigid pitch gives theta0 / cos(sweep)", "[aero]") {
+TEST_CASE("Sweep enters alpha as -w' tan(sweep), rigid pitch gives theta0 / cos(sweep)", "[aero]") {
   const SectionFlow flow = flow_at(250.0, 3.0);
   const double sweep = 30.0 * kPi / 180.0;
   const auto k = strip_kinematics(flow, {3.0, 0.0, sweep});
@@ -118,7 +118,7 @@ TEST_CASE("Leishman strip reaches the steady lift and EA moment of a unit twist"
   CHECK(loads(1) == Approx(q_n(flow) * c * c * airfoil.lift_slope * (x_ea - x_ac)).epsilon(1e-10));
 }
 
-TEST_CASE("Wagner strip adds Theodorsen's apparent mass; Leishman has none", "[aero]") {
+TEST_CASE("Wagner strip adds Theodorsen's apparent mass, Leishman has none", "[aero]") {
   const double c = 2.0, a = -0.3, b = 1.0, V = 120.0;
   const SectionFlow flow = flow_at(V, c);
   const SectionAirfoil airfoil;

@@ -99,7 +99,7 @@ int check_cache_readable(const fs::path& cache) {
 
 }  // namespace
 
-TEST_CASE("damaged cache entries are recomputed with a warning naming them; output identical",
+TEST_CASE("damaged cache entries are recomputed with a warning naming them, output identical",
           "[study][runner][cache]") {
   const auto dir = temp_dir("cache_damage");
   const fs::path cache = dir / "cache";
@@ -176,7 +176,7 @@ TEST_CASE("two runs of one study sharing a cache both succeed and leave it consi
   fs::remove_all(dir);
 }
 
-TEST_CASE("SIGKILL at random moments leaves no partial file under a final name; the rerun is "
+TEST_CASE("SIGKILL at random moments leaves no partial file under a final name, the rerun is "
           "identical to an uninterrupted run",
           "[study][runner][cache]") {
   const auto dir = temp_dir("cache_kill");

@@ -231,7 +231,7 @@ TEST_CASE("airfoil: lookups in the representative CC table", "[aero][cli]") {
   CHECK(contains(err, "no/such/table.yaml"));
 }
 
-TEST_CASE("airfoil: bad tables exit 2 located; zero lift slope has no aero center",
+TEST_CASE("airfoil: bad tables exit 2 located, zero lift slope has no aero center",
           "[aero][cli]") {
   const auto dir = ccflutter::testing::temp_dir("airfoil");
   const auto bad = dir / "nonmonotone.yaml";

@@ -53,7 +53,7 @@ TEST_CASE("a 24-case study is identical with -j 1 and -j 2", "[study][runner]") 
   fs::remove_all(dir);
 }
 
-TEST_CASE("an unchanged rerun computes nothing; a changed value recomputes exactly its cases",
+TEST_CASE("an unchanged rerun computes nothing, a changed value recomputes exactly its cases",
           "[study][runner]") {
   const auto dir = ccflutter::testing::temp_dir("cache");
   const std::string cache = (dir / "cache").string(), out = (dir / "out.h5").string();
@@ -117,7 +117,7 @@ TEST_CASE("a failing case is marked, the others complete, exit code 1", "[study]
   fs::remove_all(dir);
 }
 
-TEST_CASE("SIGINT keeps completed cases; the rerun computes only the rest", "[study][runner]") {
+TEST_CASE("SIGINT keeps completed cases, the rerun computes only the rest", "[study][runner]") {
   const auto dir = ccflutter::testing::temp_dir("sigint");
   const std::string cache = (dir / "cache").string(), out = (dir / "out.h5").string();
   const pid_t child = fork();

@@ -124,7 +124,7 @@ TEST_CASE("writes leave no temporary file behind", "[io]") {
   CHECK_THROWS_AS(write_result_file((dir / "no" / "out.h5").string(), f), IoError);
 }
 
-TEST_CASE("h5py reads every dataset, each with a units attribute; velocity is a dimension scale",
+TEST_CASE("h5py reads every dataset, each with a units attribute, velocity is a dimension scale",
           "[io]") {
   if (!fs::exists("/usr/bin/python3") ||
       std::system("/usr/bin/python3 -c 'import h5py' 2>/dev/null") != 0) {

@@ -54,7 +54,7 @@ TEST_CASE("Hodges-Pierce section: flutter 2.170 b w_theta at 0.644 w_theta, dive
   CHECK(divergence->velocity / 100.0 == Approx(2.828).epsilon(0.01));
 }
 
-TEST_CASE("Goland wing flutters at 137.3 m/s and 70 rad/s; the US copy agrees to 1e-6",
+TEST_CASE("Goland wing flutters at 137.3 m/s and 70 rad/s, the US copy agrees to 1e-6",
           "[stability][validation]") {
   // VALIDATION.md V3: Jones 2-lag strip theory 137.6 m/s / 69.4 rad/s, exact C(k) 137.26 / 70.07.
   const auto si = stability::analyse_case(load("configs/goland.yaml").definition);

@@ -104,7 +104,7 @@ TEST_CASE("base cycles are errors naming the chain", "[study]") {
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("a diamond of bases is not a cycle; a later base wins with its whole chain", "[study]") {
+TEST_CASE("a diamond of bases is not a cycle, a later base wins with its whole chain", "[study]") {
   const auto dir = ccflutter::testing::temp_dir("diamond");
   write_file(dir / "d.yaml", "base: " CCFLUTTER_SOURCE_DIR "/configs/baseline.yaml\n");
   write_file(dir / "b.yaml", "base: d.yaml\nwing: {chord: 4}\n");

@@ -39,8 +39,9 @@ class RootLocus {
   /// when it is safe (reduced solver, all roots oscillatory, a confident unambiguous step),
   /// else the full eigen solve with assignment and local step halving.
   /// `mode` >= 0: only that mode's root is wanted (the others may stay at their prediction).
+  /// `eval`: all roots at parameter v, for the eigen path (airspeed, or density at the start).
   TrackState step(const TrackState& prev, const TrackState* prev2, double v,
-                  const RationalForm& form, int mode) const;
+                  const RationalForm& form, int mode, const RootEvaluator& eval) const;
   std::optional<TrackState> newton_step(const TrackState& prev, const TrackState* prev2, double v,
                                         const RationalForm& form, int only) const;
   /// Roots from the eigensolver made accurate to rounding on the rational form.
