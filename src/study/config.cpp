@@ -6,6 +6,7 @@
 #include <functional>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <openssl/evp.h>
 
 #include "ccflutter/core/atmosphere.hpp"
@@ -57,16 +58,6 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
     }
   }
   return row[b.size()];
-}
-
-std::string join(const std::vector<std::string>& items, const std::string& sep = ", ") {
-  std::string s;
-  for (std::size_t i = 0; i < items.size(); ++i) s += (i ? sep : "") + items[i];
-  return s;
-}
-
-std::string child(const std::string& path, const std::string& key) {
-  return path.empty() ? key : path + "." + key;
 }
 
 }  // namespace
@@ -157,7 +148,7 @@ class MapReader {
 
   void missing(const std::string& key, const std::string& what) {
     if (bad_) return;  // the map itself was reported: its keys are not missing, it is wrong
-    d_.error(location(), child(path_, key), fmt::format("missing required key; {}", what));
+    d_.error(location(), key_path(path_, key), fmt::format("missing required key; {}", what));
   }
 
   /// A number; NaN when absent (and no default) or invalid (reported).
@@ -169,7 +160,7 @@ class MapReader {
       missing(key, what);
       return std::nan("");
     }
-    return checked_number(*x, child(path_, key), check, what, d_);
+    return checked_number(*x, key_path(path_, key), check, what, d_);
   }
 
   static double checked_number(const Value& x, const std::string& path, Check check,
@@ -205,13 +196,13 @@ class MapReader {
     }
     const auto n = x->as_number();
     if (!n || !std::isfinite(*n) || *n != std::floor(*n)) {
-      d_.error(x->location(), child(path_, key),
+      d_.error(x->location(), key_path(path_, key),
                fmt::format("must be a whole number ({}), got {}", what,
                            n ? x->text() : x->kind_name()));
       return -1;
     }
     if (*n < lo || *n > hi) {
-      d_.error(x->location(), child(path_, key),
+      d_.error(x->location(), key_path(path_, key),
                fmt::format("must be between {} and {} ({}), got {}", lo, hi, what, x->text()));
       return -1;
     }
@@ -224,7 +215,7 @@ class MapReader {
     const Value* x = take(key);
     if (!x) {
       if (fallback) return *fallback;
-      missing(key, "one of " + join(allowed));
+      missing(key, fmt::format("one of {}", fmt::join(allowed, ", ")));
       return "";
     }
     if (x->is_scalar() &&
@@ -235,8 +226,8 @@ class MapReader {
       const auto guess = did_you_mean(x->text(), allowed);
       if (!guess.empty()) hint = fmt::format(" (did you mean '{}'?)", guess);
     }
-    d_.error(x->location(), child(path_, key),
-             fmt::format("must be one of {}, got {}{}", join(allowed), x->kind_name(), hint));
+    d_.error(x->location(), key_path(path_, key),
+             fmt::format("must be one of {}, got {}{}", fmt::join(allowed, ", "), x->kind_name(), hint));
     return "";
   }
 
@@ -244,7 +235,7 @@ class MapReader {
     const Value* x = take(key);
     if (!x) return fallback;
     if (!x->is_scalar()) {
-      d_.error(x->location(), child(path_, key), fmt::format("must be text, got {}", x->kind_name()));
+      d_.error(x->location(), key_path(path_, key), fmt::format("must be text, got {}", x->kind_name()));
       return fallback;
     }
     return x->text();
@@ -257,8 +248,8 @@ class MapReader {
       if (std::find(used_.begin(), used_.end(), e.key) != used_.end()) continue;
       const auto guess = did_you_mean(e.key, allowed);
       const std::string hint = guess.empty() ? "" : fmt::format("did you mean '{}'? ", guess);
-      d_.error(e.key_location, child(path_, e.key),
-               fmt::format("unknown key; {}allowed here: {}", hint, join(allowed)));
+      d_.error(e.key_location, key_path(path_, e.key),
+               fmt::format("unknown key; {}allowed here: {}", hint, fmt::join(allowed, ", ")));
     }
   }
 
@@ -415,7 +406,7 @@ aero::Blowing read_blowing(const Value* v, const std::string& path, const Source
                                                         {"slot_height_ratio", "duct_pressure"}};
   for (const auto& [key, owner] : owners)
     if (r.has(key) && s != owner && !s.empty()) {
-      d.error(find_path(*v, key)->location(), path + "." + key,
+      d.error(find_path(*v, key)->location(), key_path(path, key),
               fmt::format("is used only by schedule {}, not {}", owner, s));
       r.take(key);
     }

@@ -9,6 +9,7 @@
 #include <set>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "ccflutter/study/config.hpp"
 
@@ -20,16 +21,6 @@ namespace {
 
 const std::vector<std::string> kStudyKeys = {"study", "description", "base", "set", "sweep"};
 const std::vector<std::string> kGroupKinds = {"product", "zip"};
-
-std::string join(const std::vector<std::string>& items, const std::string& sep = ", ") {
-  std::string s;
-  for (std::size_t i = 0; i < items.size(); ++i) s += (i ? sep : "") + items[i];
-  return s;
-}
-
-std::string child(const std::string& path, const std::string& key) {
-  return path.empty() ? key : path + "." + key;
-}
 
 bool contains(const std::vector<std::string>& v, const std::string& x) {
   return std::find(v.begin(), v.end(), x) != v.end();
@@ -90,7 +81,7 @@ void merge_layer(Value& base, const Value& over) {
 
 void apply_set_map(Value& tree, const Value& set_map, const std::string& prefix) {
   for (const auto& e : set_map.entries()) {
-    const std::string path = child(prefix, e.key);
+    const std::string path = key_path(prefix, e.key);
     const Value& v = e.value;
     if (v.is_map() && !v.entries().empty()) {
       apply_set_map(tree, v, path);
@@ -118,7 +109,7 @@ void check_study_keys(const Value& tree, Diagnostics& d) {
     else if (const auto guess = did_you_mean(e.key, kStudyKeys); !guess.empty())
       hint = fmt::format("did you mean '{}'? ", guess);
     d.error(e.key_location, e.key,
-            fmt::format("unknown study key; {}allowed: {}", hint, join(kStudyKeys)));
+            fmt::format("unknown study key; {}allowed: {}", hint, fmt::join(kStudyKeys, ", ")));
   }
   const Value* name = tree.find("study");
   if (!name->is_scalar() || name->text().empty())
@@ -219,7 +210,7 @@ class Resolver {
       std::vector<std::string> shown;
       for (auto it = loop; it != chain_.end(); ++it) shown.push_back(it->shown);
       shown.push_back(path);
-      d_.error(name.location(), "base", fmt::format("cycle of base files: {}", join(shown, " -> ")));
+      d_.error(name.location(), "base", fmt::format("cycle of base files: {}", fmt::join(shown, " -> ")));
       return Value::map();
     }
     if (fs::is_directory(path)) {
@@ -289,7 +280,7 @@ std::optional<std::vector<Value>> read_range(const Value& spec, const std::strin
   for (const auto& e : spec.entries())
     if (!contains(keys, e.key)) {
       const auto guess = did_you_mean(e.key, keys);
-      d.error(e.key_location, child(path, e.key),
+      d.error(e.key_location, key_path(path, e.key),
               fmt::format("unknown key; {}a range is {{start, stop, num}}",
                           guess.empty() ? "" : fmt::format("did you mean '{}'? ", guess)));
       ok = false;
@@ -299,7 +290,7 @@ std::optional<std::vector<Value>> read_range(const Value& spec, const std::strin
     const Value* x = spec.find(keys[i]);
     if (x) bounds[i] = x->as_number();
     if (!bounds[i] || !std::isfinite(*bounds[i])) {
-      d.error(x ? x->location() : spec.location(), child(path, keys[i]),
+      d.error(x ? x->location() : spec.location(), key_path(path, keys[i]),
               x ? fmt::format("must be a finite number, got {}", x->kind_name())
                 : "missing; a range is {start, stop, num}");
       ok = false;
@@ -308,7 +299,7 @@ std::optional<std::vector<Value>> read_range(const Value& spec, const std::strin
   const Value* num = spec.find("num");
   const auto n = num ? num->as_number() : std::nullopt;
   if (!n || *n != std::floor(*n) || *n < 1 || *n > static_cast<double>(kMaxCases)) {
-    d.error(num ? num->location() : spec.location(), child(path, "num"),
+    d.error(num ? num->location() : spec.location(), key_path(path, "num"),
             fmt::format("must be a whole number from 1 to {}, got {}", kMaxCases,
                         !num ? "nothing" : num->is_scalar() ? num->text() : num->kind_name()));
     ok = false;
@@ -349,10 +340,10 @@ std::optional<Group> read_product(const Value& v, const std::string& path, Diagn
   bool ok = true;
   for (const auto& e : v.entries()) {
     if (e.key == "label") {
-      d.error(e.key_location, child(path, e.key),
+      d.error(e.key_location, key_path(path, e.key),
               "label names zipped cases and is allowed in zip only");
       ok = false;
-    } else if (auto values = read_values(e.value, child(path, e.key), d)) {
+    } else if (auto values = read_values(e.value, key_path(path, e.key), d)) {
       g.axes.push_back({e.key, e.key_location, std::move(*values)});
     } else {
       ok = false;
@@ -389,7 +380,7 @@ bool check_zip_lengths(const Group& g, const std::string& path, Diagnostics& d) 
     equal = equal && g.labels.size() == n;
   }
   if (!equal)
-    d.error(g.location, path, fmt::format("zip lists must have equal lengths: {}", join(lengths)));
+    d.error(g.location, path, fmt::format("zip lists must have equal lengths: {}", fmt::join(lengths, ", ")));
   return equal;
 }
 
@@ -400,8 +391,8 @@ std::optional<Group> read_zip(const Value& v, const std::string& path, Diagnosti
   g.location = v.location();
   bool ok = true;
   for (const auto& e : v.entries()) {
-    if (e.key == "label") ok = read_labels(e.value, child(path, e.key), g, d) && ok;
-    else if (auto values = read_values(e.value, child(path, e.key), d))
+    if (e.key == "label") ok = read_labels(e.value, key_path(path, e.key), g, d) && ok;
+    else if (auto values = read_values(e.value, key_path(path, e.key), d))
       g.axes.push_back({e.key, e.key_location, std::move(*values)});
     else ok = false;
   }
@@ -424,12 +415,12 @@ void read_group_map(const Value& v, const std::string& path, std::vector<Group>&
   for (const auto& e : v.entries()) {
     std::optional<Group> g;
     if (e.key == "product") {
-      g = read_product(e.value, child(path, e.key), d);
+      g = read_product(e.value, key_path(path, e.key), d);
     } else if (e.key == "zip") {
-      g = read_zip(e.value, child(path, e.key), d);
+      g = read_zip(e.value, key_path(path, e.key), d);
     } else {
       const auto guess = did_you_mean(e.key, kGroupKinds);
-      d.error(e.key_location, child(path, e.key),
+      d.error(e.key_location, key_path(path, e.key),
               fmt::format("unknown sweep group; {}allowed: product, zip",
                           guess.empty() ? "" : fmt::format("did you mean '{}'? ", guess)));
     }
@@ -552,7 +543,7 @@ class Expander {
     // Labels first: they are the names the user chose, the swept values follow.
     std::vector<std::string> parts = c.labels;
     parts.insert(parts.end(), values.begin(), values.end());
-    c.id = sanitize_id(join(parts, "_"));
+    c.id = sanitize_id(fmt::format("{}", fmt::join(parts, "_")));
     return c;
   }
 

@@ -410,6 +410,10 @@ std::vector<std::string> split_path(const std::string& dotted) {
 }
 }  // namespace
 
+std::string key_path(const std::string& parent, const std::string& key) {
+  return parent.empty() ? key : parent + "." + key;
+}
+
 const Value* find_path(const Value& root, const std::string& dotted) {
   const Value* v = &root;
   for (const auto& part : split_path(dotted)) {

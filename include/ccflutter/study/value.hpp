@@ -99,6 +99,9 @@ std::string canonical(const Value& v);
 /// Deep merge (maps recursively, scalars and sequences replaced): `over` onto `base`.
 void deep_merge(Value& base, const Value& over);
 
+/// The dotted path of `key` under `parent` ("wing" + "chord" -> "wing.chord"; "" + "wing" -> "wing").
+std::string key_path(const std::string& parent, const std::string& key);
+
 /// Follow a dotted path ("wing.chord"); null if absent.
 const Value* find_path(const Value& root, const std::string& dotted);
 /// Set a dotted path, creating maps on the way; a null value removes the key.
