@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # Hardening stages of CI, after `make test` (.ci/run); developers run them the same way:
 #   scripts/ci_hardening.sh [asan] [tsan] [fuzz]       (no argument: all three, in this order)
-#   asan  AddressSanitizer + UBSan build in build-asan/ (RelWithDebInfo at -O1, assertions on);
+#   asan  AddressSanitizer + UBSan build (clang) in build-asan/ (RelWithDebInfo at -O1, assertions on);
 #         the unit tests test_core, test_structure, test_aero, test_stability, test_study, test_io
 #         with leak detection (the slow integration tests are not run here)
-#   tsan  ThreadSanitizer build in build-tsan/ of ccflutter and test_integration; the runner tests
-#         (test_integration "[runner]"), which drive build-tsan/ccflutter itself
+#   tsan  ThreadSanitizer build (clang) in build-tsan/ of ccflutter and test_integration; the runner tests
+#         (test_integration "[runner]~[kill]"), which drive build-tsan/ccflutter itself
 #   fuzz  libFuzzer target fuzz_config (clang, build-fuzz/) on a copy of fuzz/corpus for
 #         FUZZ_SECONDS (60); a crash leaves its input in build-fuzz/artifacts/
 # Only the targets a stage needs are built. Each stage prints its time; the first failure stops.
@@ -14,10 +14,13 @@ cd "$(dirname "$0")/.."
 
 JOBS=${JOBS:-$(nproc 2>/dev/null || echo 2)}
 FUZZ_SECONDS=${FUZZ_SECONDS:-60}
-# -O1 -g1 (assertions on): sanitizer builds compile much faster than at -O2 -g and still run the
-# tests in reasonable time; line tables are enough for the reports' stacks.
+# clang at -O1 -g1 (assertions on): sanitizer builds compile much faster than at -O2 -g and still
+# run the tests in reasonable time; line tables are enough for the reports' stacks. clang, not gcc:
+# gcc's UBSan instrumentation of the Eigen-heavy sources doubled the ASan build (609 s against
+# 300 s on the 2-core machine).
 SANITIZER_CMAKE=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1"
-                 "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1")
+                 "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1"
+                 -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++)
 UNIT_TESTS=(test_core test_structure test_aero test_stability test_study test_io)
 timings=()
 
@@ -61,7 +64,9 @@ tsan_test() {
   # oneTBB is not instrumented: its queue and arena hand-offs are invisible to TSan, hence the
   # suppressions file (scripts/tsan.supp; every entry says why).
   export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$(pwd)/scripts/tsan.supp"
-  (cd build-tsan && ./test_integration "[runner]")
+  # Not the SIGKILL test ([kill]): it is about processes killed from outside, not threads, and
+  # its full-solver cases took 234 of the stage's 421 s under TSan.
+  (cd build-tsan && ./test_integration "[runner]~[kill]")
 }
 
 fuzz_build() {

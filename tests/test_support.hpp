@@ -25,6 +25,11 @@ inline std::string slurp(const std::string& path) {
   return s.str();
 }
 
+/// Replace the file's content with `bytes`.
+inline void write_bytes(const std::filesystem::path& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+}
+
 inline std::filesystem::path temp_dir(const std::string& name) {
   auto dir = std::filesystem::temp_directory_path() /
              ("ccflutter_test_" + name + "_" + std::to_string(::getpid()));

@@ -336,6 +336,6 @@ Command add_aero(CLI::App& app) {
 
 }  // namespace
 
-const bool registered = register_command(90, add_aero);
+const bool aero_registered = register_command(90, add_aero);
 
 }  // namespace ccflutter::cli

@@ -130,6 +130,6 @@ Command add_airfoil(CLI::App& app) {
 
 }  // namespace
 
-const bool registered = register_command(95, add_airfoil);
+const bool airfoil_registered = register_command(95, add_airfoil);
 
 }  // namespace ccflutter::cli

@@ -54,6 +54,6 @@ Command add_compare(CLI::App& app) {
 }
 }  // namespace
 
-const bool registered = register_command(70, add_compare);
+const bool compare_registered = register_command(70, add_compare);
 
 }  // namespace ccflutter::cli

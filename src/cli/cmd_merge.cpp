@@ -72,6 +72,6 @@ Command add_merge(CLI::App& app) {
 
 }  // namespace
 
-const bool registered = register_command(80, add_merge);
+const bool merge_registered = register_command(80, add_merge);
 
 }  // namespace ccflutter::cli

@@ -68,6 +68,6 @@ Command add_modes(CLI::App& app) {
 
 }  // namespace
 
-const bool registered = register_command(40, add_modes);
+const bool modes_registered = register_command(40, add_modes);
 
 }  // namespace ccflutter::cli

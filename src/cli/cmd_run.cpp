@@ -256,6 +256,6 @@ Command add_run(CLI::App& app) {
 
 }  // namespace
 
-const bool registered = register_command(20, add_run);
+const bool run_registered = register_command(20, add_run);
 
 }  // namespace ccflutter::cli

@@ -39,6 +39,6 @@ Command add_summary(CLI::App& app) {
 }
 }  // namespace
 
-const bool registered = register_command(60, add_summary);
+const bool summary_registered = register_command(60, add_summary);
 
 }  // namespace ccflutter::cli

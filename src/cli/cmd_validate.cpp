@@ -23,6 +23,6 @@ Command add_validate(CLI::App& app) {
 
 }  // namespace
 
-const bool registered = register_command(10, add_validate);
+const bool validate_registered = register_command(10, add_validate);
 
 }  // namespace ccflutter::cli

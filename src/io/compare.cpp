@@ -211,8 +211,9 @@ void compare_min_damping(Context& cx, const CaseResult& ra, const CaseResult& rb
 
 void compare_parameters(Context& cx, const ResultCase& a, const ResultCase& b) {
   for (const auto& [key, text] : a.parameters) {
+    const std::string& name = key;  // (clang 14 lambdas cannot capture structured bindings)
     const auto it = std::find_if(b.parameters.begin(), b.parameters.end(),
-                                 [&](const auto& p) { return p.first == key; });
+                                 [&](const auto& p) { return p.first == name; });
     if (it == b.parameters.end())
       cx.text("", "parameter " + key, "missing in B");
     else if (it->second != text)

@@ -13,6 +13,7 @@
 #include "ccflutter/aero/section_response.hpp"
 #include "ccflutter/aero/theodorsen.hpp"
 #include "ccflutter/core/error.hpp"
+#include "ccflutter/core/units.hpp"
 
 using namespace ccflutter;
 using namespace ccflutter::aero;
@@ -20,7 +21,7 @@ using Complex = std::complex<double>;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using ccflutter::units::kPi;
 
 /// MODEL §3 reference section: M = 0.3, lift_slope = 2 pi / beta, x_ac = 1/4, b5 = 5, kappa = 1.
 SectionAirfoil reference_airfoil(double mach) {

@@ -9,13 +9,14 @@
 #include "ccflutter/aero/strip.hpp"
 #include "ccflutter/aero/tail.hpp"
 #include "ccflutter/core/error.hpp"
+#include "ccflutter/core/units.hpp"
 
 using namespace ccflutter;
 using namespace ccflutter::aero;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using ccflutter::units::kPi;
 
 SectionFlow flow_at(double V, double c) { return SectionFlow{V, V / 1116.45, c, 0.0023769}; }
 

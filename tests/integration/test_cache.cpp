@@ -23,6 +23,7 @@
 using ccflutter::testing::run_cli;
 using ccflutter::testing::slurp;
 using ccflutter::testing::temp_dir;
+using ccflutter::testing::write_bytes;
 namespace fs = std::filesystem;
 
 namespace {
@@ -35,10 +36,6 @@ std::vector<fs::path> entries_of(const fs::path& cache) {
     if (e.path().extension() == ".h5") out.push_back(e.path());
   std::sort(out.begin(), out.end());
   return out;
-}
-
-void write_bytes(const fs::path& path, const std::string& bytes) {
-  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
 }
 
 /// `ccflutter run ARGS...` started in the background from the source directory.
@@ -178,7 +175,7 @@ TEST_CASE("two runs of one study sharing a cache both succeed and leave it consi
 
 TEST_CASE("SIGKILL at random moments leaves no partial file under a final name, the rerun is "
           "identical to an uninterrupted run",
-          "[study][runner][cache]") {
+          "[study][runner][cache][kill]") {
   const auto dir = temp_dir("cache_kill");
   const fs::path cache = dir / "cache";
   const std::string study = "tests/data/runner/kill.yaml";

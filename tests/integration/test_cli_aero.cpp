@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../test_support.hpp"
+#include "ccflutter/core/units.hpp"
 
 using ccflutter::testing::run_cli;
 using nlohmann::json;
@@ -22,7 +23,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const double kPi = 3.14159265358979323846;
+using ccflutter::units::kPi;
 const std::string kTable = "configs/airfoils/cc17_representative.yaml";
 
 /// MODEL §3 values are printed to 5 decimals: relative 1e-4, or their rounding for tiny values.

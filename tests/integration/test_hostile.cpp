@@ -16,6 +16,7 @@ using ccflutter::testing::RunResult;
 using ccflutter::testing::run_cli;
 using ccflutter::testing::slurp;
 using ccflutter::testing::temp_dir;
+using ccflutter::testing::write_bytes;
 
 namespace fs = std::filesystem;
 
@@ -27,10 +28,6 @@ std::string quoted(const fs::path& p) {
   std::string out = "'";
   for (const char ch : p.string()) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
   return out + "'";
-}
-
-void write_bytes(const fs::path& path, const std::string& bytes) {
-  std::ofstream(path, std::ios::binary) << bytes;
 }
 
 std::vector<std::string> lines_of(const std::string& text) {

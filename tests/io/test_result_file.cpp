@@ -23,17 +23,13 @@ using namespace ccflutter;
 using namespace ccflutter::io;
 using ccflutter::testing::slurp;
 using ccflutter::testing::temp_dir;
+using ccflutter::testing::write_bytes;
 using io::testing::check_same_case;
 using io::testing::check_same_file;
 using io::testing::synthetic_result_file;
 namespace fs = std::filesystem;
 
 namespace {
-void write_bytes(const fs::path& p, const std::string& bytes) {
-  std::ofstream out(p, std::ios::binary);
-  out << bytes;
-}
-
 std::vector<std::string> leftovers(const fs::path& dir) {
   std::vector<std::string> tmp;
   for (const auto& e : fs::directory_iterator(dir))

@@ -73,8 +73,10 @@ class Coordinator {
                 const RunObserver& observer);
 
  private:
-  const Session& session_;
-  bool gathered_ = false, released_ = false;
+  // Unused in a build without MPI, where every member function throws.
+  [[maybe_unused]] const Session& session_;
+  [[maybe_unused]] bool gathered_ = false;
+  [[maybe_unused]] bool released_ = false;
   std::vector<std::string> problems_;
   void release();
 };
