@@ -82,6 +82,21 @@ std::string resolve_relative(const std::string& path, const SourceLocation& loc)
   return (fs::path(*loc.file).parent_path() / p).lexically_normal().string();
 }
 
+std::string input_file_problem(const std::string& what, const std::string& name,
+                               const std::string& path) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (st.type() == fs::file_type::regular) return "";
+  if (st.type() == fs::file_type::directory)
+    return fmt::format("{} '{}' is a directory ('{}'), not a file", what, name, path);
+  if (ec && ec != std::errc::no_such_file_or_directory)
+    return fmt::format("{} '{}' cannot be opened ('{}': {})", what, name, path, ec.message());
+  if (st.type() != fs::file_type::not_found)
+    return fmt::format("{} '{}' is not a regular file ('{}')", what, name, path);
+  return fmt::format("{} '{}' not found (looked for '{}'; paths are relative to the file that "
+                     "names them)", what, name, path);
+}
+
 // ---- the schema: keys allowed at each level ------------------------------------------------
 
 std::vector<std::string> allowed_keys(const std::string& path) {
@@ -327,15 +342,9 @@ aero::Airfoil read_airfoil(const Value* v, const std::string& path, const Source
       d.error(f->location(), path + ".file", "must be a file path");
     } else {
       const std::string resolved = resolve_relative(f->text(), f->location());
-      if (fs::is_directory(resolved)) {
-        d.error(f->location(), path + ".file",
-                fmt::format("airfoil table '{}' is a directory ('{}'), not a table file",
-                            f->text(), resolved));
-      } else if (!fs::is_regular_file(resolved)) {
-        d.error(f->location(), path + ".file",
-                fmt::format("airfoil table '{}' not found (looked for '{}'; paths are relative to "
-                            "the file that names them)",
-                            f->text(), resolved));
+      if (const std::string problem = input_file_problem("airfoil table", f->text(), resolved);
+          !problem.empty()) {
+        d.error(f->location(), path + ".file", problem);
       } else {
         files.push_back(resolved);
         airfoil.table = cache.airfoil_table(resolved, d);

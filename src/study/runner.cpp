@@ -61,6 +61,15 @@ void make_folder(const fs::path& dir, const char* what) {
                               ec ? ec.message() : "a file of that name exists"));
 }
 
+/// Whether the cache holds an entry for `key`; an unusable cache path is an IoError naming it.
+bool cache_entry_exists(const std::string& cache_dir, const std::string& key) {
+  std::error_code ec;
+  const bool found = fs::exists(cache_entry_path(cache_dir, key), ec);
+  if (ec && ec != std::errc::no_such_file_or_directory)
+    throw IoError(fmt::format("cannot use the cache folder '{}': {}", cache_dir, ec.message()));
+  return found;
+}
+
 std::map<std::string, std::string> read_manifest(const std::string& path) {
   std::map<std::string, std::string> ids;
   std::ifstream in(path);
@@ -225,7 +234,7 @@ std::vector<PlannedCase> plan_study(const LoadedStudy& study, const RunOptions& 
   for (const auto& c : study.study.cases) {
     if (c.index % options.shard_count != options.shard_index) continue;
     PlannedCase p{c.index, c.id, case_key(c.tree, cache), CaseSource::New, true};
-    if (!options.cache_dir.empty() && fs::exists(cache_entry_path(options.cache_dir, p.key))) {
+    if (!options.cache_dir.empty() && cache_entry_exists(options.cache_dir, p.key)) {
       p.source = CaseSource::Cached;
     } else {
       const auto it = ids.find(c.id);
@@ -243,9 +252,16 @@ RunReport run_study_with(const LoadedStudy& study, const std::vector<PlannedCase
   RunReport report;
   report.cases = static_cast<int>(plan.size());
   // Fail before computing anything when the output could never be written.
-  if (!options.output.empty() && fs::is_directory(options.output))
-    throw IoError(fmt::format("cannot write the result file '{}': it is a directory",
-                              options.output));
+  if (!options.output.empty()) {
+    std::error_code ec;
+    const auto type = fs::status(options.output, ec).type();
+    if (type == fs::file_type::directory)
+      throw IoError(fmt::format("cannot write the result file '{}': it is a directory",
+                                options.output));
+    if (ec && ec != std::errc::no_such_file_or_directory)
+      throw IoError(fmt::format("cannot write the result file '{}': {}", options.output,
+                                ec.message()));
+  }
   remove_stale_temporaries(options);
   std::vector<std::optional<io::ResultCase>> results(plan.size());
   std::vector<std::size_t> to_run;

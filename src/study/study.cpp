@@ -213,17 +213,9 @@ class Resolver {
       d_.error(name.location(), "base", fmt::format("cycle of base files: {}", fmt::join(shown, " -> ")));
       return Value::map();
     }
-    if (fs::is_directory(path)) {
-      d_.error(name.location(), "base",
-               fmt::format("base file '{}' is a directory ('{}'), not a config or study file",
-                           name.text(), path));
-      return Value::map();
-    }
-    if (!fs::is_regular_file(path)) {
-      d_.error(name.location(), "base",
-               fmt::format("base file '{}' not found (looked for '{}'; paths are relative to the "
-                           "file that names them)",
-                           name.text(), path));
+    if (const std::string problem = input_file_problem("base file", name.text(), path);
+        !problem.empty()) {
+      d_.error(name.location(), "base", problem);
       return Value::map();
     }
     try {

@@ -280,6 +280,17 @@ TEST_CASE("an unusable output or cache path is an I/O error (exit 3) named befor
   CHECK(r.exit_code == 3);
   CHECK(r.err.find("cannot create the cache folder '/dev/null'") != std::string::npos);
   CHECK_FALSE(fs::exists(dir / "out.h5"));
+  // Names longer than NAME_MAX: the I/O error names them (the fuzzer found libstdc++ throwing).
+  const fs::path too_long = dir / std::string(300, 'n');
+  r = run_cli(run + "--no-cache -o " + quoted(fs::path(too_long.string() + ".h5")), kTimeout);
+  CHECK(r.exit_code == 3);
+  CHECK(r.err.find("cannot write the result file '" + too_long.string() + ".h5': File name too long") !=
+        std::string::npos);
+  r = run_cli(run + "--cache " + quoted(too_long) + " -o " + quoted(dir / "out.h5"), kTimeout);
+  CHECK(r.exit_code == 3);
+  CHECK(r.err.find("cannot use the cache folder '" + too_long.string() + "': File name too long") !=
+        std::string::npos);
+  CHECK(r.err.find("internal error") == std::string::npos);
   r = run_cli("airfoil /dev/zero --mach 0.3 --cmu 0", kTimeout);
   check_rejected(r);
   CHECK(r.err.find("'/dev/zero' is too large") != std::string::npos);

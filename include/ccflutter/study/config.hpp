@@ -65,6 +65,12 @@ std::string did_you_mean(const std::string& word, const std::vector<std::string>
 /// Resolve `path` relative to the folder of the file `loc` came from.
 std::string resolve_relative(const std::string& path, const SourceLocation& loc);
 
+/// Why the input file `path` (written `name` in its file; `what`: "base file", "airfoil table")
+/// cannot be read, or "" when it is a regular file. Never throws: an unusable name (too long,
+/// a component not a folder, no permission) is a problem like a missing file.
+std::string input_file_problem(const std::string& what, const std::string& name,
+                               const std::string& path);
+
 /// Hex SHA-256 of a byte string.
 std::string sha256_hex(const std::string& bytes);
 
