@@ -5,7 +5,7 @@
 #         the unit tests test_core, test_structure, test_aero, test_stability, test_study, test_io
 #         with leak detection (the slow integration tests are not run here)
 #   tsan  ThreadSanitizer build (clang) in build-tsan/ of ccflutter and test_integration; the runner tests
-#         (test_integration "[runner]~[kill]"), which drive build-tsan/ccflutter itself
+#         (test_integration "[runner]~[cache]"), which drive build-tsan/ccflutter itself
 #   fuzz  libFuzzer target fuzz_config (clang, build-fuzz/) on a copy of fuzz/corpus for
 #         FUZZ_SECONDS (60); a crash leaves its input in build-fuzz/artifacts/
 # Only the targets a stage needs are built. Each stage prints its time; the first failure stops.
@@ -64,9 +64,10 @@ tsan_test() {
   # oneTBB is not instrumented: its queue and arena hand-offs are invisible to TSan, hence the
   # suppressions file (scripts/tsan.supp; every entry says why).
   export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$(pwd)/scripts/tsan.supp"
-  # Not the SIGKILL test ([kill]): it is about processes killed from outside, not threads, and
-  # its full-solver cases took 234 of the stage's 421 s under TSan.
-  (cd build-tsan && ./test_integration "[runner]~[kill]")
+  # Not the cache tests ([cache]: damaged entries, two processes sharing a cache, SIGKILL): they
+  # are about files and processes, not threads, and took 328 of the stage's 421 s under TSan. The
+  # in-process cache reads and writes run in the rerun and SIGINT tests here.
+  (cd build-tsan && ./test_integration "[runner]~[cache]")
 }
 
 fuzz_build() {

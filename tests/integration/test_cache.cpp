@@ -175,7 +175,7 @@ TEST_CASE("two runs of one study sharing a cache both succeed and leave it consi
 
 TEST_CASE("SIGKILL at random moments leaves no partial file under a final name, the rerun is "
           "identical to an uninterrupted run",
-          "[study][runner][cache][kill]") {
+          "[study][runner][cache]") {
   const auto dir = temp_dir("cache_kill");
   const fs::path cache = dir / "cache";
   const std::string study = "tests/data/runner/kill.yaml";
