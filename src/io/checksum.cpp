@@ -102,6 +102,15 @@ void add_result(Digest& d, const stability::CaseResult& r) {
 
 }  // namespace
 
+struct Sha256::Impl {
+  std::unique_ptr<void, void (*)(void*)> digest{new Digest, [](void* d) { delete static_cast<Digest*>(d); }};
+  Digest& get() { return *static_cast<Digest*>(digest.get()); }
+};
+Sha256::Sha256() : impl_(std::make_unique<Impl>()) {}
+Sha256::~Sha256() = default;
+void Sha256::update(const void* data, std::size_t n) { impl_->get().bytes(data, n); }
+std::string Sha256::hex() { return impl_->get().hex(); }
+
 std::string sha256_hex(std::string_view bytes) {
   Digest d;
   d.bytes(bytes.data(), bytes.size());

@@ -1,6 +1,7 @@
 #include "ccflutter/io/hdf5.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cstring>
 #include <filesystem>
 #include <functional>
@@ -136,6 +137,38 @@ Handle complex_type(hid_t member) {
   H5Tinsert(t.get(), "r", 0, member);
   H5Tinsert(t.get(), "i", sizeof(double), member);
   return t;
+}
+
+// Property lists used for every object, made once and never closed (HDF5 closes them when it
+// shuts down): making them per object was a good part of the cost of writing thousands of small
+// datasets. Thread-safe initialisation; HDF5 itself is used by one thread at a time.
+hid_t shared_plist(Handle (*make)()) {
+  Handle p = make();
+  return p.release();
+}
+hid_t group_create_plist() {
+  static const hid_t p = shared_plist([] { return untimed_plist(H5P_GROUP_CREATE); });
+  return p;
+}
+hid_t dataset_create_plist() {
+  static const hid_t p = shared_plist([] { return untimed_plist(H5P_DATASET_CREATE); });
+  return p;
+}
+hid_t link_create_plist() {
+  static const hid_t p = shared_plist(utf8_link_plist);
+  return p;
+}
+// Type conversion buffers of 64 KiB (HDF5 converts in strips of that size): its default
+// allocates and zeroes 1 MiB, twice for compound types, on every read or write that converts,
+// which was most of the cost of reading a cache entry.
+hid_t transfer_plist() {
+  static const hid_t p = shared_plist([] {
+    Handle x = make_plist(H5P_DATASET_XFER);
+    if (H5Pset_buffer(x.get(), std::size_t{1} << 16, nullptr, nullptr) < 0)
+      throw IoError("HDF5: cannot size the conversion buffer" + hdf5_message());
+    return x;
+  });
+  return p;
 }
 
 std::size_t product(const std::vector<hsize_t>& shape) {
@@ -379,8 +412,9 @@ std::vector<hsize_t> Dataset::shape() const {
 std::size_t Dataset::size() const { return product(shape()); }
 
 void Dataset::read_into(hid_t mem_type, void* buffer) const {
-  if (size() == 0) return;
-  if (H5Dread(id(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer) < 0) fail("cannot read");
+  const std::size_t n = size();
+  if (n == 0) return;
+  if (H5Dread(id(), mem_type, H5S_ALL, H5S_ALL, transfer_plist(), buffer) < 0) fail("cannot read");
 }
 
 std::vector<double> Dataset::read_doubles() const {
@@ -405,7 +439,7 @@ std::vector<std::string> Dataset::read_strings() const {
   Handle t = type();
   const hid_t d = id();
   auto read = [d](hid_t mem, void* buffer) {
-    return H5Dread(d, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer);
+    return H5Dread(d, mem, H5S_ALL, H5S_ALL, transfer_plist(), buffer);
   };
   return read_text(t.get(), size(), read, [this](const std::string& what) { fail(what); });
 }
@@ -636,9 +670,7 @@ void Dataset::attach_as_scale(const std::vector<const Dataset*>& datasets, unsig
 // ---------------------------------------------------------------------------------- Group
 
 Group Group::create_group(const std::string& name) const {
-  Handle lcpl = utf8_link_plist();
-  Handle gcpl = untimed_plist(H5P_GROUP_CREATE);
-  Handle g(H5Gcreate2(id(), name.c_str(), lcpl.get(), gcpl.get(), H5P_DEFAULT));
+  Handle g(H5Gcreate2(id(), name.c_str(), link_create_plist(), group_create_plist(), H5P_DEFAULT));
   if (!g) fail("cannot create group '" + name + "'");
   return Group(std::move(g), file_, child_path(name));
 }
@@ -682,10 +714,8 @@ std::vector<std::string> Group::member_names() const {
 Dataset Group::create_dataset(const std::string& name, hid_t file_type,
                               const std::vector<hsize_t>& shape) const {
   Handle space = simple_space(shape);
-  Handle lcpl = utf8_link_plist();
-  Handle dcpl = untimed_plist(H5P_DATASET_CREATE);
-  Handle d(
-      H5Dcreate2(id(), name.c_str(), file_type, space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT));
+  Handle d(H5Dcreate2(id(), name.c_str(), file_type, space.get(), link_create_plist(),
+                      dataset_create_plist(), H5P_DEFAULT));
   if (!d) fail("cannot create dataset '" + name + "'");
   return Dataset(std::move(d), file_, child_path(name));
 }
@@ -697,8 +727,9 @@ Dataset Group::write_numeric(const std::string& name, hid_t file_type, hid_t mem
   if (product(shape) != count)
     fail(fmt::format("dataset '{}': {} values do not fill its shape", name, count));
   Dataset d = create_dataset(name, file_type, shape);
-  if (count > 0 && H5Dwrite(d.id(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
-    d.fail("cannot write");
+  if (count > 0) {
+    if (H5Dwrite(d.id(), mem_type, H5S_ALL, H5S_ALL, transfer_plist(), data) < 0) d.fail("cannot write");
+  }
   return d;
 }
 
@@ -736,10 +767,10 @@ void write_text(const Dataset& d, const std::vector<std::string>& values, String
   herr_t status;
   if (storage == StringStorage::Variable) {
     auto p = pointers(values);
-    status = H5Dwrite(d.id(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data());
+    status = H5Dwrite(d.id(), type, H5S_ALL, H5S_ALL, transfer_plist(), p.data());
   } else {
     auto buffer = pack_fixed(values, size);
-    status = H5Dwrite(d.id(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data());
+    status = H5Dwrite(d.id(), type, H5S_ALL, H5S_ALL, transfer_plist(), buffer.data());
   }
   if (status < 0) d.fail("cannot write");
 }
@@ -779,8 +810,10 @@ Dataset Group::write_table(const std::string& name, const Table& table,
   Dataset d = create_dataset(name, file_type.get(), {n});
   std::vector<unsigned char> buf(n * row, 0);
   for (std::size_t k = 0; k < table.size(); ++k) pack_column(table[k], members[k], row, buf);
-  if (n > 0 && H5Dwrite(d.id(), mem.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0)
-    d.fail("cannot write");
+  if (n > 0) {
+    if (H5Dwrite(d.id(), mem.get(), H5S_ALL, H5S_ALL, transfer_plist(), buf.data()) < 0)
+      d.fail("cannot write");
+  }
   return d;
 }
 
@@ -814,6 +847,103 @@ File File::open(const std::string& path) {
   Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
   if (!f) fail_file(path, "cannot open HDF5 file");
   return File(std::move(f), path, "/");
+}
+
+File File::create_in_memory(const std::string& name, std::size_t user_block,
+                            std::size_t increment) {
+  silence_hdf5();
+  Handle fcpl = untimed_plist(H5P_FILE_CREATE);
+  if (user_block > 0 && H5Pset_userblock(fcpl.get(), user_block) < 0)
+    fail_file(name, "cannot reserve a user block");
+  Handle fapl = make_plist(H5P_FILE_ACCESS);
+  H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18);  // as File::create
+  H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG);
+  if (H5Pset_fapl_core(fapl.get(), std::max<std::size_t>(increment, 4096), 0) < 0)
+    fail_file(name, "cannot select HDF5's in-memory driver");
+  Handle f(H5Fcreate(name.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()));
+  if (!f) fail_file(name, "cannot create HDF5 file in memory");
+  return File(std::move(f), name, "/");
+}
+
+namespace {
+
+// Bob Jenkins' lookup3 hashlittle() read byte by byte, as HDF5's H5_checksum_lookup3 (the
+// checksum of its version 2+ metadata, not in its public API).
+std::uint32_t lookup3(const unsigned char* k, std::size_t length) {
+  const auto rot = [](std::uint32_t x, int n) { return (x << n) | (x >> (32 - n)); };
+  std::uint32_t a, b, c;
+  a = b = c = 0xdeadbeefu + static_cast<std::uint32_t>(length);
+  const auto word = [&](std::size_t i, std::size_t n) {  // little-endian, n <= 4 bytes
+    std::uint32_t w = 0;
+    for (std::size_t j = 0; j < n; ++j) w += static_cast<std::uint32_t>(k[i + j]) << (8 * j);
+    return w;
+  };
+  for (; length > 12; length -= 12, k += 12) {
+    a += word(0, 4), b += word(4, 4), c += word(8, 4);
+    a -= c, a ^= rot(c, 4), c += b;
+    b -= a, b ^= rot(a, 6), a += c;
+    c -= b, c ^= rot(b, 8), b += a;
+    a -= c, a ^= rot(c, 16), c += b;
+    b -= a, b ^= rot(a, 19), a += c;
+    c -= b, c ^= rot(b, 4), b += a;
+  }
+  if (length == 0) return c;
+  a += word(0, std::min<std::size_t>(length, 4));
+  if (length > 4) b += word(4, std::min<std::size_t>(length - 4, 4));
+  if (length > 8) c += word(8, length - 8);
+  c ^= b, c -= rot(b, 14);
+  a ^= c, a -= rot(c, 11);
+  b ^= a, b -= rot(a, 25);
+  c ^= b, c -= rot(b, 16);
+  a ^= c, a -= rot(c, 4);
+  b ^= a, b -= rot(a, 14);
+  c ^= b, c -= rot(b, 24);
+  return c;
+}
+
+// HDF5 1.10.8's H5Fget_file_image clears the "open for writing" flag in the image's version 2
+// superblock but leaves the checksum of the flagged one, so the image does not open. Recompute
+// it: signature (8), version, offset size, length size, flags (1 each), four addresses, checksum.
+void fix_superblock_checksum(std::string& image, const std::string& name) {
+  auto* b = reinterpret_cast<unsigned char*>(image.data());
+  if (image.size() < 12 || std::memcmp(b, "\x89HDF\r\n\x1a\n", 8) != 0)
+    throw IoError(fmt::format("{}: the HDF5 image does not start with a superblock", name));
+  if (b[8] < 2) return;  // versions 0 and 1 have no checksum
+  const std::size_t covered = 12 + 4 * static_cast<std::size_t>(b[9]);
+  if (image.size() < covered + 4) throw IoError(fmt::format("{}: truncated HDF5 image", name));
+  const std::uint32_t sum = lookup3(b, covered);
+  for (int j = 0; j < 4; ++j) b[covered + j] = static_cast<unsigned char>(sum >> (8 * j));
+}
+
+}  // namespace
+
+std::string File::close_to_image() {
+  if (!handle_) fail_file(file_, "file already closed");
+  if (H5Fflush(handle_.get(), H5F_SCOPE_GLOBAL) < 0) fail_file(file_, "cannot flush HDF5 file");
+  const ssize_t size = H5Fget_file_image(handle_.get(), nullptr, 0);
+  if (size < 0) fail_file(file_, "cannot take the HDF5 file image");
+  std::string image(static_cast<std::size_t>(size), '\0');
+  if (size > 0 && H5Fget_file_image(handle_.get(), image.data(), image.size()) != size)
+    fail_file(file_, "cannot copy the HDF5 file image");
+  close();
+  fix_superblock_checksum(image, file_);
+  return image;
+}
+
+File File::open_image(const std::string& name, const std::string& bytes) {
+  silence_hdf5();
+  if (bytes.size() < 8 || bytes.empty()) throw IoError(fmt::format("{}: not an HDF5 file", name));
+  Handle fapl = make_plist(H5P_FILE_ACCESS);
+  if (H5Pset_fapl_core(fapl.get(), std::size_t{1} << 16, 0) < 0 ||
+      H5Pset_file_image(fapl.get(), const_cast<char*>(bytes.data()), bytes.size()) < 0)
+    fail_file(name, "cannot hand the file image to HDF5");
+  // The core driver refuses an image whose name exists on disk, and HDF5 takes two open files
+  // of one name for the same file: each image gets its own name that no file can have.
+  static std::atomic<unsigned long> images{0};
+  const std::string image_name = fmt::format("/proc/self/ccflutter-image-{}", images++);
+  Handle f(H5Fopen(image_name.c_str(), H5F_ACC_RDONLY, fapl.get()));
+  if (!f) fail_file(name, "cannot open HDF5 file");
+  return File(std::move(f), name, "/");
 }
 
 void File::close() {

@@ -30,6 +30,11 @@ void check_same_study(const std::vector<ResultFile>& shards,
     if (s.study_yaml != first.study_yaml)
       refuse(name_of(names, k),
              fmt::format("not a shard of the same study as '{}' (study_yaml differs)", other));
+    if (!s.study_key.empty() && !first.study_key.empty() && s.study_key != first.study_key)
+      refuse(name_of(names, k),
+             fmt::format("its cases differ from those of '{}' (study_key {} against {}): the "
+                         "shards were run with other --set overrides, bases or tables",
+                         other, s.study_key.substr(0, 12), first.study_key.substr(0, 12)));
     if (s.swept_keys != first.swept_keys)
       refuse(name_of(names, k),
              fmt::format("swept keys [{}] differ from [{}] of '{}'", fmt::join(s.swept_keys, ", "),

@@ -18,6 +18,7 @@
 
 #include "ccflutter/core/version.hpp"
 #include "ccflutter/io/checksum.hpp"
+#include "ccflutter/io/files.hpp"
 #include "ccflutter/io/hdf5.hpp"
 
 namespace ccflutter::io {
@@ -385,6 +386,7 @@ void write_provenance(const h5::Object& root, const ResultFile& rf,
   root.write_attribute("complete", rf.complete ? 1 : 0);
   root.write_attribute("study_name", rf.study_name);
   root.write_attribute("study_cases", rf.study_cases);  // 0: not known to the writer
+  if (!rf.study_key.empty()) root.write_attribute("study_key", rf.study_key);
 }
 
 // schema must be `expected`, schema_version 1.x.
@@ -414,6 +416,7 @@ void read_root(const h5::File& f, ResultFile& rf) {
   rf.command_line = f.read_string_attribute("command_line");
   rf.complete = f.read_int_attribute("complete") != 0;
   if (f.has_attribute("study_name")) rf.study_name = f.read_string_attribute("study_name");
+  if (f.has_attribute("study_key")) rf.study_key = f.read_string_attribute("study_key");
   rf.study_yaml = f.open_group("provenance").open_dataset("study_yaml").read_string();
 }
 
@@ -438,87 +441,125 @@ void read_cases(const h5::File& f, ResultFile& rf) {
       f.has_attribute("study_cases") ? static_cast<int>(f.read_int_attribute("study_cases")) : 0;
 }
 
-// ------------------------------------------------------------------ atomic files
-
-void sync_path(const std::string& path, int flags, bool required) {
-  const int fd = ::open(path.c_str(), flags);
-  const bool ok = fd >= 0 && ::fsync(fd) == 0;
-  const int error = errno;
-  if (fd >= 0) ::close(fd);
-  if (!ok && required)
-    throw IoError(fmt::format("cannot fsync '{}': {}", path, std::strerror(error)));
-}
-
 // ------------------------------------------------------------------ the seal
 
 // Every file written here starts with a 512-byte HDF5 user block holding the SHA-256 of the rest
-// of the file. It is checked before HDF5 parses the file: libhdf5 1.10 can crash on some damage
-// (a flipped length of a variable-length string makes H5HG_read copy far past its buffer), so a
-// damaged or truncated cache entry or result file of ours must never reach its parser. Files
-// without a seal (written before it, or by other programs) are parsed as they are.
+// of the file and the file's size:
+//   "ccflutter-sha256:<64 hex>\nsize:<bytes>\n", NUL-padded
+// It is checked before HDF5 parses the file: libhdf5 1.10 can crash on some damage (a flipped
+// length of a variable-length string makes H5HG_read copy far past its buffer), so a damaged or
+// truncated cache entry or result file of ours must never reach its parser; and the size is
+// checked before anything is read (a damaged 3 GB entry is refused at once, not read). Files
+// sealed before the size was recorded, and result files without a seal (written before it, or
+// by other programs), are still read; a case entry must be sealed.
 constexpr std::size_t kUserBlock = 512;
 constexpr std::string_view kSealTag = "ccflutter-sha256:";
+constexpr std::string_view kSizeTag = "size:";
+// Files up to this size are read into memory once, checked there and parsed from there (no
+// second read, nothing can change in between); larger ones are hashed in blocks and parsed
+// from the disk.
+constexpr std::uint64_t kMaxInMemory = std::uint64_t{256} << 20;
 
-std::string read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw IoError(fmt::format("cannot read '{}': {}", path, std::strerror(errno)));
-  return bytes;
+// The file of an HDF5 image made with a kUserBlock user block (H5Fget_file_image gives the
+// bytes from the superblock on): the seal block, then the image.
+std::string sealed_file(const std::string& image) {
+  std::string file = fmt::format("{}{}\n{}{}\n", kSealTag, sha256_hex(image), kSizeTag,
+                                 kUserBlock + image.size());
+  file.resize(kUserBlock, '\0');
+  return file + image;
 }
 
-void seal(const std::string& path) {
-  const std::string bytes = read_bytes(path);
-  if (bytes.size() < kUserBlock) throw IoError(fmt::format("'{}': no user block", path));
-  std::string block = std::string(kSealTag) +
-                      sha256_hex(std::string_view(bytes).substr(kUserBlock)) + "\n";
-  block.resize(kUserBlock, '\0');
-  std::fstream out(path, std::ios::binary | std::ios::in | std::ios::out);
-  out.write(block.data(), static_cast<std::streamsize>(block.size()));
-  out.close();
-  if (!out) throw IoError(fmt::format("cannot seal '{}': {}", path, std::strerror(errno)));
+struct Seal {
+  std::string digest;                 ///< 64 hex characters
+  std::optional<std::uint64_t> size;  ///< absent in the first sealed files
+};
+
+// The seal in a user block, if it has one.
+std::optional<Seal> parse_seal(std::string_view block) {
+  if (block.size() < kSealTag.size() + 64 || block.substr(0, kSealTag.size()) != kSealTag)
+    return std::nullopt;
+  Seal s{std::string(block.substr(kSealTag.size(), 64)), std::nullopt};
+  std::string_view rest = block.substr(kSealTag.size() + 64);
+  if (rest.size() > 1 + kSizeTag.size() && rest[0] == '\n' &&
+      rest.substr(1, kSizeTag.size()) == kSizeTag) {
+    rest = rest.substr(1 + kSizeTag.size());
+    const auto end = rest.find('\n');
+    const std::string digits(rest.substr(0, end));
+    if (!digits.empty() && digits.size() <= 19 &&
+        digits.find_first_not_of("0123456789") == std::string::npos)
+      s.size = std::stoull(digits);
+  }
+  return s;
 }
 
-void check_seal(const std::string& path) {
+[[noreturn]] void damaged(const std::string& path, const std::string& what) {
+  throw ResultFileError(fmt::format("{}: corrupted or truncated file: {}", path, what));
+}
+
+// SHA-256 of bytes [from, size) of `f`, read in blocks (bounded memory for any size).
+std::string digest_from(const ReadableFile& f, std::uint64_t from) {
+  Sha256 h;
+  std::vector<char> block(std::size_t{1} << 20);
+  for (std::uint64_t at = from; at < f.size();) {
+    const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(block.size(), f.size() - at));
+    f.read_at(at, block.data(), n);
+    h.update(block.data(), n);
+    at += n;
+  }
+  return h.hex();
+}
+
+// Open `path` for reading after its checks: the file's type, then the seal's size (before
+// reading anything else), then its digest. A sealed file of up to kMaxInMemory bytes is read
+// once and parsed from memory. `seal_required`: an unsealed file is refused (case entries).
+h5::File open_checked(const std::string& path, bool seal_required) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) return;  // h5::File::open says what it is
-  std::string head(kSealTag.size(), '\0');
-  {
-    std::ifstream in(path, std::ios::binary);
-    in.read(head.data(), static_cast<std::streamsize>(head.size()));
-    if (in.gcount() != static_cast<std::streamsize>(head.size()) || head != kSealTag) return;
+  const auto type = std::filesystem::status(path, ec).type();
+  if (type == std::filesystem::file_type::not_found)
+    throw ResultFileError(fmt::format("{}: no such file", path));
+  if (type == std::filesystem::file_type::directory)
+    throw ResultFileError(fmt::format("{}: is a directory", path));
+  const ReadableFile f(path);  // a FIFO or device is refused here, without blocking
+  std::string head(static_cast<std::size_t>(std::min<std::uint64_t>(f.size(), kUserBlock)), '\0');
+  f.read_at(0, head.data(), head.size());
+  const auto seal = parse_seal(head);
+  if (!seal) {
+    if (seal_required)
+      throw ResultFileError(fmt::format(
+          "{}: not a sealed ccflutter file (no checksum block; written by another program or an "
+          "older ccflutter)",
+          path));
+    return h5::File::open(path);
   }
-  const std::string bytes = read_bytes(path);
-  const std::size_t digest = kSealTag.size();
-  const std::string stored = bytes.substr(digest, 64);
-  const std::string actual =
-      bytes.size() >= kUserBlock ? sha256_hex(std::string_view(bytes).substr(kUserBlock)) : "";
-  if (stored != actual)
-    throw ResultFileError(fmt::format(
-        "{}: corrupted or truncated file: checksum sha256:{} sealed, content has sha256:{}", path,
-        stored, actual.empty() ? "(shorter than its user block)" : actual));
+  if (f.size() < kUserBlock) damaged(path, "shorter than its user block");
+  if (seal->size && *seal->size != f.size())
+    damaged(path, fmt::format("{} bytes, its seal says {}", f.size(), *seal->size));
+  std::string bytes;
+  std::string actual;
+  if (f.size() <= kMaxInMemory) {
+    bytes = f.read_all(kMaxInMemory);
+    actual = sha256_hex(std::string_view(bytes).substr(kUserBlock));
+  } else {
+    actual = digest_from(f, kUserBlock);
+  }
+  if (actual != seal->digest)
+    damaged(path, fmt::format("checksum sha256:{} sealed, content has sha256:{}", seal->digest, actual));
+  return bytes.empty() ? h5::File::open(path) : h5::File::open_image(path, bytes);
 }
 
-// Write through `body` to "<path>.tmp.<pid>", seal, fsync, rename over `path`: a crash never
-// leaves a truncated file under the final name.
-void atomic_write(const std::string& path, const std::function<void(const h5::File&)>& body) {
-  const std::string tmp = fmt::format("{}.tmp.{}", path, ::getpid());
-  try {
-    {
-      h5::File f = h5::File::create(tmp, kUserBlock);
-      body(f);
-      f.close();
-    }
-    seal(tmp);
-    sync_path(tmp, O_RDONLY, true);
-    if (std::rename(tmp.c_str(), path.c_str()) != 0)
-      throw IoError(fmt::format("cannot rename '{}' to '{}': {}", tmp, path, std::strerror(errno)));
-    auto dir = std::filesystem::path(path).parent_path();
-    sync_path(dir.empty() ? "." : dir.string(), O_RDONLY | O_DIRECTORY, false);  // best effort
-  } catch (...) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw;
+// Build the file in memory through `body`, seal it, and write it atomically (temporary in the
+// same folder, fsync, rename): a crash never leaves a truncated file under the final name, and
+// every write error (a full disk) is an IoError naming the file, never a crash in libhdf5.
+void atomic_write(const std::string& path, const std::function<void(const h5::File&)>& body,
+                  std::size_t expected_bytes) {
+  std::string image;
+  {
+    h5::File f = h5::File::create_in_memory(path, kUserBlock,
+                                            std::max<std::size_t>(expected_bytes / 8, 1 << 16));
+    body(f);
+    image = f.close_to_image();
   }
+  write_file_atomically(path, sealed_file(image));
 }
 
 // Run a reader; any failure becomes a ResultFileError carrying the full message.
@@ -538,19 +579,21 @@ auto reading(const std::string& path, F&& f) {
 
 void write_result_file(const std::string& path, const ResultFile& file) {
   const auto cases = ordered_cases(file);
+  std::size_t expected = 1 << 16;  // memory grows by an eighth of this at a time
+  for (const auto* c : cases)
+    expected += 8 * static_cast<std::size_t>(c->result.damping.size()) * 6 + 4096;
   atomic_write(path, [&](const h5::File& f) {
     write_provenance(f, file, cases);
     set_units(f.create_group("provenance").write_string("study_yaml", file.study_yaml), "");
     write_study(f, file, cases);
     Group group = f.create_group("cases");
     for (const auto* c : cases) write_case_group(group, *c);
-  });
+  }, expected);
 }
 
 ResultFile read_result_file(const std::string& path) {
   return reading(path, [&] {
-    check_seal(path);
-    h5::File f = h5::File::open(path);
+    h5::File f = open_checked(path, false);
     check_schema(f, kResultSchema);
     ResultFile rf;
     read_root(f, rf);
@@ -577,13 +620,12 @@ void write_case_entry(const std::string& path, const ResultCase& c) {
     set_units(p.write_strings("keys", keys), "");
     set_units(p.write_strings("values", values), "");
     write_case_group(f.create_group("cases"), c);
-  });
+  }, 8 * static_cast<std::size_t>(c.result.damping.size()) * 6 + 8192);
 }
 
 ResultCase read_case_entry(const std::string& path) {
   return reading(path, [&] {
-    check_seal(path);
-    h5::File f = h5::File::open(path);
+    h5::File f = open_checked(path, true);
     check_schema(f, kCaseEntrySchema);
     Group p = f.open_group("parameters");
     const auto keys = p.open_dataset("keys").read_strings();

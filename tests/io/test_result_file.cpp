@@ -225,9 +225,12 @@ TEST_CASE("a truncated file, random bytes and foreign HDF5 files give ResultFile
       message = e.what();
     }
     INFO(schema);
-    CHECK_THAT(message, Catch::Contains("past.h5") &&
-                            Catch::Contains("schema_version '0.9' is not supported") &&
-                            Catch::Contains("reads 1.x"));
+    if (std::string(schema) == "ccflutter")
+      CHECK_THAT(message, Catch::Contains("past.h5") &&
+                              Catch::Contains("schema_version '0.9' is not supported") &&
+                              Catch::Contains("reads 1.x"));
+    else  // a case entry must carry the seal this build writes; libhdf5 never parses it otherwise
+      CHECK_THAT(message, Catch::Contains("past.h5: not a sealed ccflutter file"));
   }
 
   write_case_entry((dir / "entry.h5").string(), synthetic_result_file().cases[0]);

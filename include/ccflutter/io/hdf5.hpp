@@ -183,6 +183,18 @@ class File : public Group {
   /// Flush and close, reporting any write error (the destructor closes silently).
   void close();
 
+  /// A file built in memory (HDF5's core driver, no backing store): nothing touches the disk
+  /// until the caller writes image() itself, so every write error is the caller's to check
+  /// (libhdf5 1.10 can crash closing a file whose writes failed). `name` is for messages;
+  /// `increment`: how the memory grows [bytes].
+  static File create_in_memory(const std::string& name, std::size_t user_block = 0,
+                               std::size_t increment = std::size_t{1} << 16);
+  /// Flush, return the file's bytes and close it. The image starts at the superblock: a user
+  /// block (its room reserved by create_in_memory) is for the caller to put in front.
+  std::string close_to_image();
+  /// Open the HDF5 file held in `bytes` read-only (HDF5 copies them); `name` is for messages.
+  static File open_image(const std::string& name, const std::string& bytes);
+
  private:
   using Group::Group;
 };

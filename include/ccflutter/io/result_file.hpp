@@ -4,7 +4,8 @@
 // Layout of a result file (schema "ccflutter", schema_version "1.0"):
 //   /            attrs schema, schema_version, software_version, git_commit, created_utc,
 //                command_line, n_cases, n_failed, complete (0/1); extensions: study_name,
-//                study_cases (cases of the whole study; a shard holds some of them)
+//                study_cases (cases of the whole study; a shard holds some of them), study_key
+//                (hash of every case key of the whole study; merge checks it)
 //   /provenance/study_yaml           the study file, verbatim
 //   /study/case_id[n], case_key[n], status[n]; one dataset per swept key named by the dotted
 //                key: double if every value is a plain number (attr yaml_text keeps the texts),
@@ -54,6 +55,9 @@ struct ResultFile {
   std::vector<std::string> swept_keys;
   std::vector<ResultCase> cases;  ///< in index order
   int study_cases = 0;            ///< cases in the whole study (a shard has fewer); 0 = unknown
+  /// SHA-256 of every case's index, id and key in the whole study: shards of one study run with
+  /// the same inputs and overrides share it ("" = not recorded; root attribute study_key).
+  std::string study_key;
 };
 
 /// Any problem reading an input file as a ccflutter result or case entry: missing, not HDF5,
