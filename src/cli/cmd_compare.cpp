@@ -1,4 +1,6 @@
 // ccflutter compare A.h5 B.h5 [--rtol R] [--atol A]: regression check by physical quantity.
+#include <cmath>
+#include <cstdlib>
 #include <iostream>
 
 #include "ccflutter/io/compare.hpp"
@@ -7,6 +9,21 @@
 namespace ccflutter::cli {
 
 namespace {
+
+// A tolerance: a finite number >= 0 (CLI::NonNegativeNumber lets NaN and 1e400 = inf through).
+CLI::Validator finite_non_negative() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const char* begin = text.c_str();
+        char* end = nullptr;
+        const double v = std::strtod(begin, &end);
+        if (text.empty() || end != begin + text.size() || !std::isfinite(v) || v < 0)
+          return "'" + text + "' is not a finite number >= 0";
+        return "";
+      },
+      "NUMBER >= 0");
+}
+
 Command add_compare(CLI::App& app) {
   auto* sub = app.add_subcommand(
       "compare",
@@ -24,12 +41,12 @@ Command add_compare(CLI::App& app) {
          "--rtol", args->options.rtol,
          "relative tolerance: a pair differs when |a - b| > atol + rtol*|b|; rtol = atol = 0 "
          "asks for bit-equal values")
-      ->check(CLI::NonNegativeNumber)
+      ->check(finite_non_negative())
       ->capture_default_str();
   sub->add_option(
          "--atol", args->options.atol,
          "absolute tolerance, in each quantity's own units (ft/s or m/s, rad/s, damping ratio)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(finite_non_negative())
       ->capture_default_str();
   sub->footer(
       "Compared per case (matched by id; modes by label): status, swept parameters, modes present, "

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "ccflutter/io/files.hpp"
 #include "ccflutter/io/merge.hpp"
 #include "commands.hpp"
 
@@ -30,6 +31,7 @@ int merge(const std::string& out, const std::vector<std::string>& inputs) {
       std::cerr << "ccflutter merge: refusing to overwrite the input '" << input << "'\n";
       return kInvalidInput;
     }
+  io::check_output_path(out, "merged file", "OUT", inputs, true);  // not a device, FIFO, input
   std::vector<io::ResultFile> shards;
   try {
     for (const auto& input : inputs) shards.push_back(io::read_result_file(input));

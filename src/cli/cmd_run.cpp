@@ -3,7 +3,7 @@
 
 #include <atomic>
 #include <chrono>
-#include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -14,24 +14,14 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "process.hpp"
+#include "ccflutter/io/files.hpp"
 #include "ccflutter/study/mpi_runner.hpp"
 #include "ccflutter/study/runner.hpp"
 
 namespace ccflutter::cli {
 
 namespace {
-
-std::atomic<bool> g_stop{false};
-
-extern "C" void on_signal(int) { g_stop.store(true); }
-
-void install_signal_handlers() {
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-}
 
 struct RunArgs {
   std::string file, output, shard, cache = "results/.cache", depfile;
@@ -108,34 +98,52 @@ class Progress {
   std::mutex mutex_;
 };
 
+// Largest -j: more threads than this is a typo, not a machine (each thread holds a case).
+constexpr int kMaxThreads = 1024;
+
 void parse_shard(const std::string& text, study::RunOptions& o) {
   std::smatch m;
-  if (!std::regex_match(text, m, std::regex(R"((\d+)/(\d+))")))
-    throw InputError(Diagnostic{"", 0, 0, "--shard", fmt::format("'{}' must be I/N", text)});
-  o.shard_index = std::stoi(m[1]);
-  o.shard_count = std::stoi(m[2]);
-  if (o.shard_count < 1 || o.shard_index >= o.shard_count)
+  if (!std::regex_match(text, m, std::regex(R"(([0-9]{1,9})/([0-9]{1,9}))")))
     throw InputError(Diagnostic{"", 0, 0, "--shard",
-                                fmt::format("'{}': need 0 <= I < N (case i runs on shard i mod N)", text)});
+                                fmt::format("'{}' must be I/N, whole numbers with 0 <= I < N <= {}",
+                                            text, study::kMaxCases)});
+  const long index = std::stol(m[1]), count = std::stol(m[2]);
+  if (count < 1 || count > static_cast<long>(study::kMaxCases) || index >= count)
+    throw InputError(Diagnostic{
+        "", 0, 0, "--shard",
+        fmt::format("'{}': need 0 <= I < N <= {} (case i runs on shard i mod N)", text,
+                    study::kMaxCases)});
+  o.shard_index = static_cast<int>(index);
+  o.shard_count = static_cast<int>(count);
 }
 
+/// The make rule of the output and its inputs; written atomically (checked like the output).
 void write_depfile(const std::string& path, const std::string& output,
                    const study::LoadedStudy& s) {
-  std::vector<std::string> inputs = s.study.input_files;
-  for (const auto& c : s.configs) inputs.insert(inputs.end(), c.referenced_files.begin(), c.referenced_files.end());
-  std::sort(inputs.begin(), inputs.end());
-  inputs.erase(std::unique(inputs.begin(), inputs.end()), inputs.end());
-  std::ofstream out(path);
-  out << output << ":";
-  for (const auto& f : inputs) out << " \\\n  " << f;
-  out << "\n";
-  for (const auto& f : inputs) out << f << ":\n";  // a deleted input does not break make
+  const auto inputs = study::input_files(s);
+  std::string text = output + ":";
+  for (const auto& f : inputs) text += " \\\n  " + f;
+  text += "\n";
+  for (const auto& f : inputs) text += f + ":\n";  // a deleted input does not break make
+  io::write_file_atomically(path, text);
+}
+
+/// -o and --depfile checked before anything is computed: not inputs, not each other, regular
+/// files or nothing, in writable folders (`probe` false: only look, for a dry run).
+void check_outputs(const RunArgs& a, const study::RunOptions& o, const study::LoadedStudy& loaded,
+                   bool probe) {
+  if (a.depfile.empty()) return;
+  io::check_output_path(a.depfile, "depfile", "--depfile", study::input_files(loaded), probe);
+  const auto out = io::file_id(o.output), dep = io::file_id(a.depfile);
+  if (o.output == a.depfile || (out && dep && *out == *dep))
+    throw InputError(Diagnostic{"", 0, 0, "--depfile",
+                                fmt::format("'{}' is also the result file (-o)", a.depfile)});
 }
 
 /// A worker rank of an MPI run (rank > 0): load the same study, compute the cases rank 0 hands
 /// out (-j threads, default 1). Prints nothing: rank 0 reports everything, its exit code is the job's.
 int serve_mpi(const RunArgs& a, const study::mpi::Session& mpi) {
-  install_signal_handlers();  // a signal stops rank 0 handing out work; a worker finishes its case
+  set_graceful(true);  // a signal stops rank 0 handing out work; a worker finishes its case
   try {
     study::InputCache cache;
     std::optional<study::LoadedStudy> loaded;
@@ -168,6 +176,7 @@ int run(const RunArgs& a, const std::string& command_line) {
                                "rank 0 runs the study with threads, the other {} ranks do nothing\n",
                                mpi.size() - 1);
   }
+  set_interrupt_note(" while planning: nothing was run");
   study::InputCache cache;
   const auto loaded = study::load_and_validate(a.file, a.sets, cache);
   if (coordinator) {
@@ -185,7 +194,9 @@ int run(const RunArgs& a, const std::string& command_line) {
   o.output = a.output.empty() ? "results/" + loaded.study.name + ".h5" : a.output;
   o.command_line = command_line;
   if (!a.shard.empty()) parse_shard(a.shard, o);
-  const auto plan = study::plan_study(loaded, o, cache);
+  study::check_run_outputs(loaded, o, !a.dry_run);
+  check_outputs(a, o, loaded, !a.dry_run);
+  const auto plan = study::plan_study(loaded, o, cache, &o.study_key);
 
   if (a.dry_run) {
     int to_run = 0;
@@ -199,7 +210,9 @@ int run(const RunArgs& a, const std::string& command_line) {
   }
   if (!a.depfile.empty()) write_depfile(a.depfile, o.output, loaded);
 
-  install_signal_handlers();
+  // From here a signal stops the run at the next case; the completed cases are written.
+  set_interrupt_note(" again: the result file being written was abandoned (completed cases are in the cache)");
+  set_graceful(true);
   Progress progress(a.quiet, a.verbose);
   study::RunObserver observer;
   observer.started = [&](int total, int to_run) { progress.started(total, to_run); };
@@ -207,13 +220,23 @@ int run(const RunArgs& a, const std::string& command_line) {
     progress.finished(p, r, s);
   };
   observer.warning = [&](const std::string& w) { progress.warning(w); };
-  const auto report = coordinator ? coordinator->run(loaded, plan, o, g_stop, observer)
-                                  : study::run_study(loaded, plan, o, g_stop, observer);
+  const auto report = coordinator ? coordinator->run(loaded, plan, o, stop_flag(), observer)
+                                  : study::run_study(loaded, plan, o, stop_flag(), observer);
   progress.end();
   if (!a.quiet)
     std::cerr << fmt::format("{} cases: {} computed, {} cached, {} failed{} -> {}\n", report.cases,
                              report.computed, report.cached, report.failed,
                              report.interrupted ? ", INTERRUPTED (complete=false)" : "", o.output);
+  if (stop_flag().load())  // even after every case: the user asked to stop, scripts must see it
+    std::cerr << fmt::format("ccflutter: interrupted by {}: the completed cases are kept\n",
+                             received_signal_name());
+  if (report.abandoned > 0) {
+    // Worker threads are still inside the abandoned cases, using `loaded` and `plan`: end the
+    // process without destroying them (the result file, manifest and cache are written).
+    const std::string problem = standard_output_problem();
+    std::cerr << std::flush;
+    std::_Exit(problem.empty() ? kInterrupted : kInternalError);
+  }
   if (report.interrupted) return kInterrupted;
   return report.failed > 0 ? kCasesFailed : kOk;
 }
@@ -234,8 +257,8 @@ Command add_run(CLI::App& app) {
   auto a = std::make_shared<RunArgs>();
   sub->add_option("STUDY", a->file, "aircraft config or study YAML")->required();
   sub->add_option("-o,--output", a->output, "result file (default results/<study>.h5)");
-  sub->add_option("-j,--threads", a->threads, "worker threads (default: all cores)")
-      ->check(CLI::NonNegativeNumber);
+  sub->add_option("-j,--threads", a->threads, "worker threads (default 0: all cores)")
+      ->check(CLI::Range(0, kMaxThreads));
   sub->add_flag("--force", a->force, "recompute cached cases");
   sub->add_flag("--dry-run", a->dry_run,
                 "print 'INDEX ID KEY NEW|CACHED|CHANGED' per case and the totals, run nothing");

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "process.hpp"
 #include "ccflutter/core/error.hpp"
 #include "ccflutter/core/version.hpp"
 
@@ -62,13 +63,32 @@ int guarded(const std::function<int()>& body) {
   } catch (const std::exception& e) {
     std::cerr << "ccflutter: internal error: " << describe(e) << '\n';
     return kInternalError;
+  } catch (...) {
+    std::cerr << "ccflutter: internal error: an exception of unknown type\n";
+    return kInternalError;
   }
 }
 
 }  // namespace ccflutter::cli
 
+namespace {
+
+// The exit code once standard output is flushed: a lost write (a full disk, /dev/full) is an
+// I/O error, whatever the command thought it printed.
+int finished(int code) {
+  using namespace ccflutter::cli;
+  const std::string problem = standard_output_problem();
+  if (problem.empty() || code == kInterrupted) return code;
+  std::cerr << "ccflutter: cannot write the standard output: " << problem << '\n';
+  return kInternalError;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace ccflutter::cli;
+  install_signal_handlers();
+  check_standard_output();
   CLI::App app{
       "ccflutter: aeroelastic stability of aircraft with circulation-control wings.\n"
       "Root loci of the modes against airspeed, flutter and divergence points, batch studies."};
@@ -80,16 +100,16 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
+    return finished(app.exit(e));
   } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
+    return finished(app.exit(e));
   } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
+    return finished(app.exit(e));
   } catch (const CLI::ParseError& e) {
     app.exit(e);
-    return kInvalidInput;
+    return finished(kInvalidInput);
   }
   for (const auto& c : commands)
-    if (c.app->parsed()) return guarded(c.run);
-  return kInvalidInput;
+    if (c.app->parsed()) return finished(guarded(c.run));
+  return finished(kInvalidInput);
 }

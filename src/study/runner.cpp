@@ -6,23 +6,28 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <condition_variable>
+#include <cstring>
+#include <deque>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <future>
 #include <map>
+#include <memory>
+#include <optional>
 #include <mutex>
 #include <regex>
 #include <sstream>
 #include <thread>
 
 #include <fmt/format.h>
-#include <tbb/concurrent_queue.h>
 #include <tbb/info.h>
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
+#include "ccflutter/io/files.hpp"
 #include "ccflutter/stability/analysis.hpp"
 #include "ccflutter/study/case_key.hpp"
 
@@ -51,16 +56,6 @@ std::string manifest_path(const std::string& cache_dir, const std::string& study
   return (fs::path(cache_dir) / "manifests" / (study + ".tsv")).string();
 }
 
-/// Create a folder (and its parents); an unusable path (a file, no permission) is an IoError that
-/// names it, not an internal error.
-void make_folder(const fs::path& dir, const char* what) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir))
-    throw IoError(fmt::format("cannot create the {} folder '{}': {}", what, dir.string(),
-                              ec ? ec.message() : "a file of that name exists"));
-}
-
 /// Whether the cache holds an entry for `key`; an unusable cache path is an IoError naming it.
 bool cache_entry_exists(const std::string& cache_dir, const std::string& key) {
   std::error_code ec;
@@ -70,46 +65,121 @@ bool cache_entry_exists(const std::string& cache_dir, const std::string& key) {
   return found;
 }
 
+// The manifest is small text (an id and a key per line); a larger file is not one.
+constexpr std::size_t kMaxManifestBytes = std::size_t{256} << 20;
+
+/// The ids of a manifest (empty if there is none). Never blocks: a FIFO or device under its
+/// name is an IoError (check_run_outputs names it before anything is computed).
 std::map<std::string, std::string> read_manifest(const std::string& path) {
   std::map<std::string, std::string> ids;
-  std::ifstream in(path);
-  std::string line;
-  while (std::getline(in, line)) {
+  if (!io::file_id(path)) return ids;
+  std::string text;
+  try {
+    text = io::ReadableFile(path).read_all(kMaxManifestBytes);
+  } catch (const IoError& e) {
+    throw IoError(fmt::format("the cache manifest is unusable: {} (it only tells CHANGED from "
+                              "NEW cases: remove it)",
+                              e.what()));
+  }
+  std::size_t start = 0;
+  while (start < text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string_view line(text.data() + start, end - start);
     const auto tab = line.find('\t');
-    if (tab != std::string::npos) ids[line.substr(0, tab)] = line.substr(tab + 1);
+    if (tab != std::string_view::npos)
+      ids[std::string(line.substr(0, tab))] = std::string(line.substr(tab + 1));
+    start = end + 1;
   }
   return ids;
 }
 
+/// Written like the result files: temporary, fsync, rename (a full disk never empties it).
 void write_manifest(const std::string& path, const std::map<std::string, std::string>& ids) {
-  make_folder(fs::path(path).parent_path(), "cache manifest");
-  const std::string tmp = fmt::format("{}.tmp.{}", path, ::getpid());
-  {
-    std::ofstream out(tmp);
-    for (const auto& [id, key] : ids) out << id << '\t' << key << '\n';
-    if (!out) throw IoError(fmt::format("cannot write '{}'", tmp));
-  }
-  fs::rename(tmp, path);
+  std::string text;
+  for (const auto& [id, key] : ids) text += id + '\t' + key + '\n';
+  io::write_file_atomically(path, text);
 }
 
 /// An exclusive lock on a study's manifest for its read-modify-write: two runs of one study on
-/// one cache then both keep their ids (without it the later rename drops the other's).
+/// one cache then both keep their ids (without it the later rename drops the other's). Waits
+/// politely: a message after a second, the stop flag checked, and after kLockPatience it gives
+/// up (the manifest only tells CHANGED from NEW; the results are already written).
 class ManifestLock {
  public:
-  explicit ManifestLock(const std::string& manifest) {
-    make_folder(fs::path(manifest).parent_path(), "cache manifest");
-    fd_ = ::open((manifest + ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ >= 0) ::flock(fd_, LOCK_EX);  // best effort: a folder without locks still works
+  static constexpr double kLockPatience = 60.0;  // seconds
+
+  ManifestLock(const std::string& manifest, const RunOptions& options, const RunObserver& observer) {
+    const std::string lock = manifest + ".lock";
+    fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NONBLOCK, 0644);
+    if (fd_ < 0) {
+      problem_ = fmt::format("cannot open the lock '{}': {}", lock, std::strerror(errno));
+      return;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    bool told = false;
+    while (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      if (errno != EWOULDBLOCK && errno != EINTR) {
+        held_ = true;  // a folder without locks (some network file systems): go ahead
+        return;
+      }
+      const double waited =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (options.stop && options.stop->load()) {
+        problem_ = fmt::format("interrupted while waiting for the lock '{}'", lock);
+        return;
+      }
+      if (waited > kLockPatience) {
+        problem_ = fmt::format("the lock '{}' is still held after {:.0f} s (another ccflutter "
+                               "run of this study, or a stopped one)",
+                               lock, kLockPatience);
+        return;
+      }
+      if (!told && waited > 1.0) {
+        observer.warning(fmt::format("waiting for the lock '{}': another run of this study is "
+                                     "updating its manifest (up to {:.0f} s)",
+                                     lock, kLockPatience));
+        told = true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    held_ = true;
   }
   ~ManifestLock() {
     if (fd_ >= 0) ::close(fd_);  // releases the lock
   }
   ManifestLock(const ManifestLock&) = delete;
   ManifestLock& operator=(const ManifestLock&) = delete;
+  bool held() const { return held_; }
+  const std::string& problem() const { return problem_; }
 
  private:
   int fd_ = -1;
+  bool held_ = false;
+  std::string problem_;
 };
+
+bool stopped(const RunOptions& o) { return o.stop && o.stop->load(); }
+
+/// Record the ids of the file's ok cases in the study's manifest (locked read-modify-write). A
+/// failure is a warning: the results are written, the manifest only tells CHANGED from NEW.
+void update_manifest(const LoadedStudy& study, const io::ResultFile& file, const RunOptions& options,
+                     const RunObserver& observer) {
+  const std::string path = manifest_path(options.cache_dir, study.study.name);
+  try {
+    const ManifestLock lock(path, options, observer);
+    if (!lock.held()) {
+      observer.warning(fmt::format("the cache manifest '{}' is not updated: {}", path, lock.problem()));
+      return;
+    }
+    auto ids = read_manifest(path);
+    for (const auto& c : file.cases)
+      if (c.result.status == stability::CaseStatus::Ok) ids[c.id] = c.key;
+    write_manifest(path, ids);
+  } catch (const std::exception& e) {
+    observer.warning(fmt::format("the cache manifest '{}' is not updated: {}", path, describe(e)));
+  }
+}
 
 // ---- temporaries left by killed runs ---------------------------------------------------------
 
@@ -226,14 +296,19 @@ io::ResultCase make_result_case(const StudyCase& c, const std::string& key,
 }
 
 std::vector<PlannedCase> plan_study(const LoadedStudy& study, const RunOptions& options,
-                                    InputCache& cache) {
+                                    InputCache& cache, std::string* study_key) {
   const auto ids = options.cache_dir.empty()
                        ? std::map<std::string, std::string>{}
                        : read_manifest(manifest_path(options.cache_dir, study.study.name));
   std::vector<PlannedCase> plan;
+  std::string all_keys = "ccflutter study key v1\n";
   for (const auto& c : study.study.cases) {
-    if (c.index % options.shard_count != options.shard_index) continue;
-    PlannedCase p{c.index, c.id, case_key(c.tree, cache), CaseSource::New, true};
+    const bool ours = c.index % options.shard_count == options.shard_index;
+    if (!ours && !study_key) continue;
+    std::string key = case_key(c.tree, cache);
+    all_keys += fmt::format("{}\t{}\t{}\n", c.index, c.id, key);
+    if (!ours) continue;
+    PlannedCase p{c.index, c.id, std::move(key), CaseSource::New, true};
     if (!options.cache_dir.empty() && cache_entry_exists(options.cache_dir, p.key)) {
       p.source = CaseSource::Cached;
     } else {
@@ -243,7 +318,44 @@ std::vector<PlannedCase> plan_study(const LoadedStudy& study, const RunOptions& 
     p.run = options.force || p.source != CaseSource::Cached;
     plan.push_back(p);
   }
+  if (study_key) *study_key = sha256_hex(all_keys);
   return plan;
+}
+
+std::vector<std::string> input_files(const LoadedStudy& study) {
+  std::vector<std::string> inputs = study.study.input_files;
+  for (const auto& c : study.configs)
+    inputs.insert(inputs.end(), c.referenced_files.begin(), c.referenced_files.end());
+  std::sort(inputs.begin(), inputs.end());
+  inputs.erase(std::unique(inputs.begin(), inputs.end()), inputs.end());
+  return inputs;
+}
+
+bool check_run_outputs(const LoadedStudy& study, const RunOptions& options, bool probe) {
+  const auto inputs = input_files(study);
+  if (!options.output.empty())
+    io::check_output_path(options.output, "result file", "-o", inputs, probe);
+  if (options.cache_dir.empty()) return true;
+  std::error_code ec;
+  (void)fs::status(options.cache_dir, ec);  // ec: no such file, or a name the system refuses
+  if (ec && ec != std::errc::no_such_file_or_directory)
+    throw IoError(fmt::format("cannot use the cache folder '{}': {}", options.cache_dir, ec.message()));
+  if (!ec && !fs::is_directory(options.cache_dir, ec)) {
+    const std::string kind = io::non_regular_kind(options.cache_dir);
+    throw IoError(fmt::format("cannot create the cache folder '{}': it is {}", options.cache_dir,
+                              kind.empty() ? "a file" : kind));
+  }
+  // The manifest and its lock: regular files or nothing (a FIFO there would block the run).
+  const std::string manifest = manifest_path(options.cache_dir, study.study.name);
+  for (const std::string& path : {manifest, manifest + ".lock"})
+    io::check_output_path(path, "cache manifest", "--cache", inputs, false);
+  if (!probe) return true;
+  const std::string problem = io::folder_write_problem(
+      (fs::path(options.cache_dir) / "manifests").string());
+  if (problem.empty()) return true;
+  // A cache that exists but cannot be written (read-only, shared): read it, store nothing.
+  if (fs::is_directory(options.cache_dir, ec)) return false;
+  throw IoError(fmt::format("cannot use the cache folder '{}': {}", options.cache_dir, problem));
 }
 
 RunReport run_study_with(const LoadedStudy& study, const std::vector<PlannedCase>& plan,
@@ -252,22 +364,19 @@ RunReport run_study_with(const LoadedStudy& study, const std::vector<PlannedCase
   RunReport report;
   report.cases = static_cast<int>(plan.size());
   // Fail before computing anything when the output could never be written.
-  if (!options.output.empty()) {
-    std::error_code ec;
-    const auto type = fs::status(options.output, ec).type();
-    if (type == fs::file_type::directory)
-      throw IoError(fmt::format("cannot write the result file '{}': it is a directory",
-                                options.output));
-    if (ec && ec != std::errc::no_such_file_or_directory)
-      throw IoError(fmt::format("cannot write the result file '{}': {}", options.output,
-                                ec.message()));
-  }
+  const bool cache_writable = check_run_outputs(study, options, true);
+  bool store_entries = cache_writable && !options.cache_dir.empty();
+  if (!cache_writable)
+    observer.warning(fmt::format("the cache folder '{}' cannot be written ({}): cached cases are "
+                                 "read from it, new results are not stored in it",
+                                 options.cache_dir,
+                                 io::folder_write_problem(options.cache_dir)));
   remove_stale_temporaries(options);
   std::vector<std::optional<io::ResultCase>> results(plan.size());
   std::vector<std::size_t> to_run;
 
   // Cached cases first (HDF5 is read and written by this thread only).
-  for (std::size_t i = 0; i < plan.size(); ++i) {
+  for (std::size_t i = 0; i < plan.size() && !stopped(options); ++i) {
     const auto& p = plan[i];
     if (p.run) {
       to_run.push_back(i);
@@ -286,6 +395,7 @@ RunReport run_study_with(const LoadedStudy& study, const std::vector<PlannedCase
       to_run.push_back(i);
     }
   }
+  if (stopped(options)) to_run.clear();  // stopped while reading: compute nothing more
   observer.started(report.cases, static_cast<int>(to_run.size()));
 
   // The result file: the cases in index order, complete when none is missing.
@@ -296,6 +406,7 @@ RunReport run_study_with(const LoadedStudy& study, const std::vector<PlannedCase
     file.command_line = options.command_line;
     file.swept_keys = study.study.swept_keys;
     file.study_cases = static_cast<int>(study.study.cases.size());
+    file.study_key = options.study_key;
     file.complete = true;
     for (auto& r : results) {
       if (r) file.cases.push_back(take ? std::move(*r) : *r);
@@ -304,10 +415,7 @@ RunReport run_study_with(const LoadedStudy& study, const std::vector<PlannedCase
     return file;
   };
   const auto write = [&](const io::ResultFile& file) {
-    if (options.output.empty()) return;
-    if (fs::path(options.output).has_parent_path())
-      make_folder(fs::path(options.output).parent_path(), "output");
-    io::write_result_file(options.output, file);
+    if (!options.output.empty()) io::write_result_file(options.output, file);
   };
   const auto checkpoint = [&] {
     auto file = assemble(false);
@@ -315,18 +423,21 @@ RunReport run_study_with(const LoadedStudy& study, const std::vector<PlannedCase
     write(file);
   };
 
-  // The single writer: cache entries as results arrive.
-  if (!options.cache_dir.empty()) make_folder(options.cache_dir, "cache");
+  // The single writer: cache entries as results arrive. A cache that fails once (full, gone
+  // read-only) is not tried again: one warning, not one per case.
   executor(to_run, [&](ComputedCase done) {
     const auto& p = plan.at(done.slot);
     if (results[done.slot]) return;  // delivered twice: keep the first
     const bool ok = done.result.status == stability::CaseStatus::Ok;
     results[done.slot] = make_result_case(study.study.cases[p.index], p.key, std::move(done.result));
-    if (ok && !done.stored && !options.cache_dir.empty()) {
+    if (ok && !done.stored && store_entries) {
       try {
         io::write_case_entry(cache_entry_path(options.cache_dir, p.key), *results[done.slot]);
       } catch (const std::exception& e) {
-        observer.warning(fmt::format("cannot cache case {}: {}", p.id, describe(e)));
+        observer.warning(fmt::format("cannot cache case {}: {}; the cases after it are not "
+                                     "cached either",
+                                     p.id, describe(e)));
+        store_entries = false;
       }
     }
     ++report.computed;
@@ -335,31 +446,51 @@ RunReport run_study_with(const LoadedStudy& study, const std::vector<PlannedCase
   }, checkpoint);
 
   const io::ResultFile file = assemble(true);
-  report.interrupted = !file.complete;
   write(file);
-  if (!options.cache_dir.empty()) {
-    const std::string path = manifest_path(options.cache_dir, study.study.name);
-    const ManifestLock lock(path);
-    auto ids = read_manifest(path);
-    for (const auto& c : file.cases)
-      if (c.result.status == stability::CaseStatus::Ok) ids[c.id] = c.key;
-    write_manifest(path, ids);
-  }
+  if (!options.cache_dir.empty() && cache_writable) update_manifest(study, file, options, observer);
+  report.interrupted = !file.complete || stopped(options);  // a stop may come up to the end
   return report;
 }
+
+namespace {
+
+/// The results of the worker threads, for the calling thread; waits with a timeout, so that
+/// the caller can watch the stop flag while a case computes.
+struct Delivery {
+  std::mutex mutex;
+  std::condition_variable ready;
+  std::deque<ComputedCase> done;
+  int running = 0;       // workers not yet finished
+  int computing = 0;     // cases being computed now
+};
+
+}  // namespace
 
 RunReport run_study(const LoadedStudy& study, const std::vector<PlannedCase>& plan,
                     const RunOptions& options, const std::atomic<bool>& stop,
                     const RunObserver& observer) {
-  // One case per thread on a oneTBB arena; results go through a queue to the calling thread.
+  RunOptions o = options;
+  o.stop = &stop;
+  int abandoned = 0;
+  // One case per thread on a oneTBB arena; results go through `Delivery` to the calling thread.
+  // After a stop, cases in flight get stop_grace_seconds to finish; then they are abandoned (a
+  // case that never ends, or ends in hours, must not keep the user's completed cases hostage):
+  // the workers keep running detached, on state they share (never freed), until the process ends.
   const auto threaded = [&](const std::vector<std::size_t>& to_run,
                             const std::function<void(ComputedCase)>& deliver,
                             const std::function<void()>& /*checkpoint: not needed*/) {
-    const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
-    StructureCache structures;
-    tbb::concurrent_bounded_queue<ComputedCase> queue;
-    std::atomic<std::size_t> next{0};
-    std::thread workers([&] {
+    const int threads = std::max(1, std::min<int>(o.threads > 0 ? o.threads : tbb::info::default_concurrency(),
+                                                  static_cast<int>(std::max<std::size_t>(to_run.size(), 1))));
+    struct Shared {
+      std::vector<std::size_t> to_run;
+      StructureCache structures;
+      Delivery delivery;
+      std::atomic<std::size_t> next{0};
+    };
+    auto shared = std::make_shared<Shared>();
+    shared->to_run = to_run;
+    shared->delivery.running = 1;
+    std::thread workers([shared, threads, &study, &plan, &stop] {
       tbb::task_arena arena(threads);
       arena.execute([&] {
         tbb::task_group group;
@@ -367,29 +498,62 @@ RunReport run_study(const LoadedStudy& study, const std::vector<PlannedCase>& pl
           group.run([&] {
             for (;;) {
               if (stop.load()) return;
-              const std::size_t k = next.fetch_add(1);
-              if (k >= to_run.size()) return;
-              const std::size_t slot = to_run[k];
+              const std::size_t k = shared->next.fetch_add(1);
+              if (k >= shared->to_run.size()) return;
+              const std::size_t slot = shared->to_run[k];
+              const int index = plan[slot].index;
+              {
+                std::lock_guard<std::mutex> lock(shared->delivery.mutex);
+                ++shared->delivery.computing;
+              }
               const auto start = std::chrono::steady_clock::now();
-              auto result = compute_case(study, plan[slot].index, structures);
+              auto result = compute_case(study, index, shared->structures);
               const double seconds =
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-              queue.push(ComputedCase{slot, std::move(result), seconds, false});
+              std::lock_guard<std::mutex> lock(shared->delivery.mutex);
+              --shared->delivery.computing;
+              shared->delivery.done.push_back(ComputedCase{slot, std::move(result), seconds, false});
+              shared->delivery.ready.notify_one();
             }
           });
         group.wait();
       });
-      queue.push(ComputedCase{plan.size(), {}, 0.0, false});  // end marker
+      std::lock_guard<std::mutex> lock(shared->delivery.mutex);
+      shared->delivery.running = 0;
+      shared->delivery.ready.notify_one();
     });
+    std::optional<std::chrono::steady_clock::time_point> stop_seen;
     for (;;) {
-      ComputedCase done;
-      queue.pop(done);
-      if (done.slot == plan.size()) break;
-      deliver(std::move(done));
+      std::unique_lock<std::mutex> lock(shared->delivery.mutex);
+      shared->delivery.ready.wait_for(lock, std::chrono::milliseconds(100), [&] {
+        return !shared->delivery.done.empty() || shared->delivery.running == 0;
+      });
+      if (!shared->delivery.done.empty()) {
+        ComputedCase done = std::move(shared->delivery.done.front());
+        shared->delivery.done.pop_front();
+        lock.unlock();
+        deliver(std::move(done));
+        continue;
+      }
+      if (shared->delivery.running == 0) break;
+      if (!stop.load()) continue;
+      const auto now = std::chrono::steady_clock::now();
+      if (!stop_seen) stop_seen = now;
+      if (std::chrono::duration<double>(now - *stop_seen).count() > o.stop_grace_seconds) {
+        abandoned = shared->delivery.computing;
+        lock.unlock();
+        workers.detach();  // `shared` stays alive in the workers; `study` and `plan` in the caller
+        observer.warning(fmt::format("{} case(s) still computing {:.1f} s after the stop are "
+                                     "abandoned (not in the result file)",
+                                     abandoned, o.stop_grace_seconds));
+        return;
+      }
     }
     workers.join();
   };
-  return run_study_with(study, plan, options, observer, threaded);
+  RunReport report = run_study_with(study, plan, o, observer, threaded);
+  report.abandoned = abandoned;
+  return report;
 }
 
 }  // namespace ccflutter::study

@@ -27,7 +27,25 @@ struct RunOptions {
   std::string cache_dir = "results/.cache";  ///< "" disables the cache
   std::string output;                        ///< result file
   std::string command_line;                  ///< provenance
+  /// Set (from a signal handler) to stop: checked while reading the cache, between cases and
+  /// while waiting for the manifest lock. run_study sets it to its `stop`; null: never.
+  const std::atomic<bool>* stop = nullptr;
+  /// After a stop, how long cases in flight may take to finish before they are abandoned [s].
+  double stop_grace_seconds = 1.0;
+  /// study_key of the whole study (plan_study), recorded in the result file: merge refuses
+  /// shards whose resolved cases differ ("" = not recorded).
+  std::string study_key;
 };
+
+/// The files a study reads (the study, its bases, airfoil tables): no output may be one of them.
+std::vector<std::string> input_files(const LoadedStudy& study);
+
+/// Check every output of a run before anything is computed (DESIGN §5, the robustness issue):
+/// the result file and the cache manifest must not be inputs (InputError), must be regular files
+/// or absent, and their folders writable (IoError naming the file and the reason). A cache
+/// folder that exists but cannot be written is usable for reading: returns false (warn) then.
+/// `probe` false (a dry run): only look, create nothing.
+bool check_run_outputs(const LoadedStudy& study, const RunOptions& options, bool probe);
 
 enum class CaseSource { New, Cached, Changed };  ///< Changed: the id is cached under another key
 const char* to_string(CaseSource s);
@@ -52,12 +70,18 @@ struct RunReport {
   int computed = 0;
   int cached = 0;
   int failed = 0;
-  bool interrupted = false;
+  bool interrupted = false;  ///< stopped (a signal) or some case missing from the file
+  /// Cases still computing when the run stopped and gave up waiting for them: their worker
+  /// threads still use `study` and `plan`, so the caller must end the process (std::_Exit)
+  /// without destroying them.
+  int abandoned = 0;
 };
 
-/// The cases of this shard with their keys and cache status.
+/// The cases of this shard with their keys and cache status. `study_key`, if given, receives
+/// the SHA-256 of every case's index, id and key in the whole study (all shards): runs of one
+/// study with other --set overrides, bases or tables have another.
 std::vector<PlannedCase> plan_study(const LoadedStudy& study, const RunOptions& options,
-                                    InputCache& cache);
+                                    InputCache& cache, std::string* study_key = nullptr);
 
 /// Run the plan; `stop` (set from a signal handler) stops scheduling new cases.
 RunReport run_study(const LoadedStudy& study, const std::vector<PlannedCase>& plan,
