@@ -1,6 +1,8 @@
 #include "ccflutter/aero/airfoil_table.hpp"
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -263,6 +265,104 @@ AirfoilPoint Airfoil::at(double mach, double cmu, double alpha_deg) const {
 double aero_center(const AirfoilPoint& p) {
   if (p.lift_slope == 0.0) return std::numeric_limits<double>::quiet_NaN();
   return 0.25 - p.moment_slope / p.lift_slope;  // moment_slope = lift_slope (1/4 - x_ac)
+}
+
+// ---- compact bytes (the parsed-table cache) -------------------------------------------------
+
+namespace {
+
+// Bump when AirfoilTable or the encoding changes: older cache files are then ignored.
+constexpr std::uint32_t kTableFormat = 1;
+constexpr std::string_view kTableMagic = "ccflutter-airfoil-table\n";
+
+void put_u64(std::string& out, std::uint64_t v) {
+  for (int k = 0; k < 8; ++k) out += static_cast<char>((v >> (8 * k)) & 0xff);
+}
+void put_text(std::string& out, const std::string& s) {
+  put_u64(out, s.size());
+  out += s;
+}
+void put_doubles(std::string& out, const std::vector<double>& v) {
+  put_u64(out, v.size());
+  for (const double x : v) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &x, sizeof bits);
+    put_u64(out, bits);
+  }
+}
+
+/// Reads what put_* wrote; any inconsistency makes ok() false and every later read empty.
+class TableReader {
+ public:
+  explicit TableReader(std::string_view b) : b_(b) {}
+  bool ok() const { return ok_; }
+  bool done() const { return ok_ && at_ == b_.size(); }
+  std::uint64_t u64() {
+    if (!take(8)) return 0;
+    std::uint64_t v = 0;
+    for (int k = 0; k < 8; ++k)
+      v |= static_cast<std::uint64_t>(static_cast<unsigned char>(b_[at_ - 8 + k])) << (8 * k);
+    return v;
+  }
+  std::string text() {
+    const std::uint64_t n = u64();
+    if (!ok_ || n > b_.size() - at_ || !take(static_cast<std::size_t>(n))) return {};
+    return std::string(b_.substr(at_ - n, n));
+  }
+  std::vector<double> doubles() {
+    const std::uint64_t n = u64();
+    if (!ok_ || n > (b_.size() - at_) / 8) {  // no allocation beyond what the bytes hold
+      ok_ = false;
+      return {};
+    }
+    std::vector<double> v(static_cast<std::size_t>(n));
+    for (double& x : v) {
+      const std::uint64_t bits = u64();
+      std::memcpy(&x, &bits, sizeof x);
+    }
+    return v;
+  }
+
+ private:
+  bool take(std::size_t n) {
+    if (!ok_ || n > b_.size() - at_) return ok_ = false;
+    at_ += n;
+    return true;
+  }
+  std::string_view b_;
+  std::size_t at_ = 0;
+  bool ok_ = true;
+};
+
+}  // namespace
+
+std::string encode_table(const AirfoilTable& t) {
+  std::string out(kTableMagic);
+  put_u64(out, kTableFormat);
+  put_text(out, t.name);
+  put_text(out, t.description);
+  put_text(out, t.source);
+  put_u64(out, t.interpolation == Interpolation::Monotone ? 1 : 0);
+  put_u64(out, t.extrapolation == Extrapolation::Clamp ? 1 : 0);
+  for (const auto* v : {&t.alpha, &t.mach, &t.cmu, &t.lift_slope, &t.moment_slope}) put_doubles(out, *v);
+  return out;
+}
+
+std::optional<AirfoilTable> decode_table(std::string_view bytes) {
+  if (bytes.substr(0, kTableMagic.size()) != kTableMagic) return std::nullopt;
+  TableReader r(bytes.substr(kTableMagic.size()));
+  if (r.u64() != kTableFormat) return std::nullopt;
+  AirfoilTable t;
+  t.name = r.text();
+  t.description = r.text();
+  t.source = r.text();
+  const std::uint64_t interpolation = r.u64(), extrapolation = r.u64();
+  if (interpolation > 1 || extrapolation > 1) return std::nullopt;
+  t.interpolation = interpolation == 1 ? Interpolation::Monotone : Interpolation::Bilinear;
+  t.extrapolation = extrapolation == 1 ? Extrapolation::Clamp : Extrapolation::Error;
+  for (auto* v : {&t.alpha, &t.mach, &t.cmu, &t.lift_slope, &t.moment_slope}) *v = r.doubles();
+  if (!r.done()) return std::nullopt;
+  return t;
 }
 
 }  // namespace ccflutter::aero

@@ -2,14 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <optional>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <openssl/evp.h>
 
 #include "ccflutter/core/atmosphere.hpp"
+#include "ccflutter/io/files.hpp"
 
 namespace ccflutter::study {
 
@@ -126,6 +129,44 @@ std::vector<std::string> allowed_keys(const std::string& path) {
   };
   const auto it = schema.find(path);
   return it == schema.end() ? std::vector<std::string>{} : it->second;
+}
+
+namespace {
+
+/// The schema name (allowed_keys) of the map at a dotted config path; nullopt if none is a map.
+std::optional<std::string> schema_of(const std::string& dotted) {
+  // The schema of the map under each key that holds one.
+  static const std::map<std::pair<std::string, std::string>, std::string> maps = {
+      {{"", "flight"}, "flight"},       {{"", "wing"}, "wing"},
+      {{"", "fuselage"}, "fuselage"},   {{"", "tail"}, "tail"},
+      {{"", "aero"}, "aero"},           {{"", "analysis"}, "analysis"},
+      {{"", "section"}, "section"},     {{"flight", "velocity"}, "flight.velocity"},
+      {{"wing", "airfoil"}, "airfoil"}, {{"section", "airfoil"}, "airfoil"},
+      {{"wing", "blowing"}, "blowing"}, {{"analysis", "tracking"}, "analysis.tracking"}};
+  std::string schema;
+  for (std::size_t start = 0; start < dotted.size();) {
+    const std::size_t dot = std::min(dotted.find('.', start), dotted.size());
+    const auto it = maps.find({schema, dotted.substr(start, dot - start)});
+    if (it == maps.end()) return std::nullopt;
+    schema = it->second;
+    start = dot + 1;
+  }
+  return schema;
+}
+
+}  // namespace
+
+std::vector<std::string> allowed_keys_under(const std::string& dotted_map) {
+  const auto schema = schema_of(dotted_map);
+  return schema ? allowed_keys(*schema) : std::vector<std::string>{};
+}
+
+bool is_config_key(const std::string& dotted) {
+  const auto dot = dotted.rfind('.');
+  const std::string parent = dot == std::string::npos ? "" : dotted.substr(0, dot);
+  const std::string key = dot == std::string::npos ? dotted : dotted.substr(dot + 1);
+  const auto allowed = allowed_keys_under(parent);
+  return !key.empty() && std::find(allowed.begin(), allowed.end(), key) != allowed.end();
 }
 
 namespace {
@@ -792,28 +833,105 @@ std::string InputCache::content_hash(const std::string& path) {
   return hash;
 }
 
+// ---- the parsed-table cache (docs/CONFIG.md) --------------------------------------------------
+
+namespace {
+
+// yaml-cpp takes ~150 ms for the 387 kB CC17 table, which is most of what a small run costs:
+// valid tables are kept parsed, in a per-user folder, under the SHA-256 of their YAML. A cache
+// file is <aero::encode_table bytes><64 hex: the YAML's hash><64 hex: SHA-256 of all before>;
+// anything else under the name (damaged, foreign, another format version) is ignored and
+// rewritten. It holds only tables that passed every check, so errors are always reported from
+// the YAML, located. Writing it is best effort (a read-only or full home folder just means the
+// YAML is parsed each time).
+constexpr std::size_t kMaxTableCacheBytes = std::size_t{64} << 20;
+// Bump when parse_airfoil_table changes what a YAML table means (a default, a key): the tables
+// cached by earlier versions are then not used.
+constexpr int kTableParserVersion = 1;
+
+std::string table_cache_file(const std::string& folder, const std::string& hash) {
+  return fmt::format("{}/{}.p{}.table", folder, hash, kTableParserVersion);
+}
+
+std::string table_cache_folder() {
+  if (const char* dir = std::getenv("CCFLUTTER_TABLE_CACHE")) return dir;  // "" turns it off
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg == '/')
+    return std::string(xdg) + "/ccflutter/airfoil-tables";
+  if (const char* home = std::getenv("HOME"); home && *home == '/')
+    return std::string(home) + "/.cache/ccflutter/airfoil-tables";
+  return "";
+}
+
+std::shared_ptr<const aero::AirfoilTable> cached_table(const std::string& folder,
+                                                       const std::string& hash) {
+  if (folder.empty()) return nullptr;
+  try {
+    const std::string bytes =
+        io::ReadableFile(table_cache_file(folder, hash)).read_all(kMaxTableCacheBytes);
+    if (bytes.size() < 128) return nullptr;
+    const std::string_view body(bytes.data(), bytes.size() - 128);
+    if (std::string_view(bytes).substr(bytes.size() - 128, 64) != hash ||
+        std::string_view(bytes).substr(bytes.size() - 64) !=
+            sha256_hex(std::string(bytes, 0, bytes.size() - 64)))
+      return nullptr;
+    auto table = aero::decode_table(body);
+    if (!table || !table->problems().empty()) return nullptr;
+    return std::make_shared<const aero::AirfoilTable>(std::move(*table));
+  } catch (const std::exception&) {
+    return nullptr;  // missing, not a regular file, unreadable: parse the YAML
+  }
+}
+
+void store_table(const std::string& folder, const std::string& hash, const aero::AirfoilTable& t) {
+  if (folder.empty()) return;
+  try {
+    std::error_code ec;
+    fs::create_directories(folder, ec);
+    std::string bytes = aero::encode_table(t) + hash;
+    bytes += sha256_hex(bytes);
+    io::write_file_atomically(table_cache_file(folder, hash), bytes);
+  } catch (const std::exception&) {
+    // best effort (see above)
+  }
+}
+
+}  // namespace
+
 std::shared_ptr<const aero::AirfoilTable> InputCache::airfoil_table(const std::string& path,
                                                                     Diagnostics& diag) {
-  std::string hash;
-  try {
-    hash = content_hash(path);
-  } catch (const InputError& e) {
-    diag.append(e.diagnostics());
-    return nullptr;
-  }
+  // The file is read once: what is hashed (the case key) is what is parsed.
+  std::string text, hash;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    const auto it = tables_.find(hash);
-    if (it != tables_.end()) return it->second;
+    if (const auto it = hashes_.find(path); it != hashes_.end()) {
+      hash = it->second;
+      if (const auto t = tables_.find(hash); t != tables_.end()) return t->second;
+    }
   }
-  std::shared_ptr<const aero::AirfoilTable> table;
   try {
-    Diagnostics local;
-    table = parse_airfoil_table(load_yaml_file(path), local);
-    diag.append(local.list());
+    text = read_input_text(path);
   } catch (const InputError& e) {
     diag.append(e.diagnostics());
     return nullptr;
+  }
+  hash = sha256_hex(text);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    hashes_[path] = hash;
+    if (const auto t = tables_.find(hash); t != tables_.end()) return t->second;
+  }
+  const std::string folder = table_cache_folder();
+  std::shared_ptr<const aero::AirfoilTable> table = cached_table(folder, hash);
+  if (!table) {
+    try {
+      Diagnostics local;
+      table = parse_airfoil_table(parse_yaml(text, path), local);
+      diag.append(local.list());
+    } catch (const InputError& e) {
+      diag.append(e.diagnostics());
+      return nullptr;
+    }
+    if (table) store_table(folder, hash, *table);
   }
   if (table) {
     std::lock_guard<std::mutex> lock(mutex_);

@@ -99,6 +99,22 @@ void apply_set_map(Value& tree, const Value& set_map, const std::string& prefix)
 
 namespace {
 
+/// The study name names files (results/<name>.h5, the cache manifest <name>.tsv): it must be a
+/// name, not a path. "" if it is one.
+std::string study_name_problem(const std::string& name) {
+  constexpr std::size_t kMaxName = 200;  // the file names add suffixes; NAME_MAX is 255
+  const bool control = std::any_of(name.begin(), name.end(), [](char ch) {
+    return static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f;
+  });
+  if (name.find('/') == std::string::npos && name.find('\\') == std::string::npos && !control &&
+      name.front() != '.' && name.size() <= kMaxName)
+    return "";
+  return fmt::format("'{}' must be a name, not a path: it names the files results/<name>.h5 and "
+                     "the cache manifest; no '/', '\\' or control characters, not starting with "
+                     "'.', at most {} bytes",
+                     name.size() > 80 ? name.substr(0, 80) + "..." : name, kMaxName);
+}
+
 void check_study_keys(const Value& tree, Diagnostics& d) {
   for (const auto& e : tree.entries()) {
     if (contains(kStudyKeys, e.key)) continue;
@@ -114,11 +130,60 @@ void check_study_keys(const Value& tree, Diagnostics& d) {
   const Value* name = tree.find("study");
   if (!name->is_scalar() || name->text().empty())
     d.error(name->location(), "study", fmt::format("must be the study name, got {}", name->kind_name()));
+  else if (const std::string why = study_name_problem(name->text()); !why.empty())
+    d.error(name->location(), "study", why);
   if (const Value* x = tree.find("description"); x && !x->is_scalar() && !x->is_null())
     d.error(x->location(), "description", fmt::format("must be text, got {}", x->kind_name()));
   if (const Value* x = tree.find("set"); x && !x->is_map() && !x->is_null())
     d.error(x->location(), "set",
             fmt::format("must be a map of key.path: value, got {}", x->kind_name()));
+}
+
+// ---- keys with no value -------------------------------------------------------------------
+
+void report_unknown_null_key(const std::string& path, const SourceLocation& at, Diagnostics& d) {
+  const std::string key = path.substr(path.rfind('.') == std::string::npos ? 0 : path.rfind('.') + 1);
+  const bool digits = !key.empty() && key.find_first_not_of("0123456789") == std::string::npos;
+  if (digits) {
+    d.error(at, path,
+            fmt::format("unknown key '{}' with no value: in a flow map {{...}} a comma separates "
+                        "entries, so 'chord: 1,{}' is chord 1 and a key {}; write decimals with a "
+                        "point (1.{})",
+                        key, key, key, key));
+    return;
+  }
+  const auto dot = path.rfind('.');
+  const auto allowed = allowed_keys_under(dot == std::string::npos ? "" : path.substr(0, dot));
+  const std::string guess = did_you_mean(key, allowed);
+  d.error(at, path,
+          fmt::format("unknown key (with no value, which would remove a key: there is no such "
+                      "key){}{}",
+                      guess.empty() ? "" : fmt::format("; did you mean '{}'?", guess),
+                      allowed.empty() ? "" : fmt::format(" allowed here: {}", fmt::join(allowed, ", "))));
+}
+
+/// A --set override with a null value removes a key: it must be a config key.
+void check_override_key(const std::string& key, const Value& v, Diagnostics& d) {
+  if (v.is_null() && !is_config_key(key)) report_unknown_null_key(key, v.location(), d);
+}
+
+/// A key whose value is null removes that key when layered (a base's `tail: ~`), so it never
+/// reaches validation: one that names no config key is reported here instead (`colour: ~`, or
+/// `{chord: 1,5}`, where the comma makes a key `5`). `dotted`: keys may be dotted paths (set:).
+void check_null_keys(const Value& map, const std::string& prefix, Diagnostics& d, bool dotted) {
+  for (const auto& e : map.entries()) {
+    const std::string path = key_path(prefix, e.key);
+    if (!dotted && e.key.find('.') != std::string::npos) {  // no such key in a config file
+      if (e.value.is_null()) report_unknown_null_key(path, e.key_location, d);
+      continue;
+    }
+    if (e.value.is_map()) {
+      if (dotted || is_config_key(path)) check_null_keys(e.value, path, d, dotted);
+      continue;
+    }
+    if (!e.value.is_null() || is_config_key(path)) continue;
+    report_unknown_null_key(path, e.key_location, d);
+  }
 }
 
 // ---- base files ----------------------------------------------------------------------------
@@ -128,9 +193,10 @@ class Resolver {
  public:
   Resolver(Diagnostics& d, std::vector<std::string>* files) : d_(d), files_(files) {}
 
-  /// The top file of a chain (errors in reading it propagate as they are).
-  Value load_top(const std::string& path) {
-    Value tree = load_yaml_file(path);
+  /// The top file of a chain (errors in reading it propagate as they are); `text` receives
+  /// what was read.
+  Value load_top(const std::string& path, std::string* text = nullptr) {
+    Value tree = load_yaml_file(path, text);
     record(path);
     return tree;
   }
@@ -190,7 +256,10 @@ class Resolver {
       d_.error(s->location(), "sweep",
                "a study used as a base gives one config and cannot sweep; sweep in the top study");
     Value out = bases(tree.find("base"));
-    if (const Value* s = tree.find("set"); s && s->is_map()) apply_set_map(out, *s);
+    if (const Value* s = tree.find("set"); s && s->is_map()) {
+      check_null_keys(*s, "", d_, true);
+      apply_set_map(out, *s);
+    }
     return out;
   }
 
@@ -198,6 +267,7 @@ class Resolver {
     Value out = bases(tree.find("base"));
     Value own = tree;
     own.erase("base");
+    check_null_keys(own, "", d_, false);
     merge_layer(out, own);
     return out;
   }
@@ -579,15 +649,52 @@ void check_count(const std::vector<Group>& groups, const Value& sweep, Diagnosti
                         n, kMaxCases));
 }
 
+/// Whether key paths `a` and `b` overlap: equal, or one is a map holding the other.
+bool overlapping(const std::string& a, const std::string& b) {
+  const auto holds = [](const std::string& map, const std::string& key) {
+    return key.size() > map.size() && key.compare(0, map.size(), map) == 0 && key[map.size()] == '.';
+  };
+  return a == b || holds(a, b) || holds(b, a);
+}
+
+/// --set must not override what the study sweeps: every case would run at the --set value while
+/// its id, /study/ and summary still showed the swept one.
+void check_overrides(const std::vector<std::pair<std::string, Value>>& overrides,
+                     const std::vector<Group>& groups, Diagnostics& d) {
+  for (const auto& [key, v] : overrides) {
+    check_override_key(key, v, d);
+    for (const auto& g : groups)
+      for (const auto& a : g.axes)
+        if (overlapping(key, a.key))
+          d.error(v.location(), key,
+                  fmt::format("the study sweeps '{}' ({}:{}:{}): --set cannot override a swept "
+                              "key (each case would run at the --set value while its id and "
+                              "/study/ show the swept one); change the sweep instead",
+                              a.key, a.key_location.file_name(), a.key_location.line,
+                              a.key_location.column));
+  }
+}
+
+/// A swept key with a null value removes the key in those cases: it must be a config key.
+void check_swept_null_keys(const std::vector<Group>& groups, Diagnostics& d) {
+  for (const auto& g : groups)
+    for (const auto& a : g.axes)
+      if (!is_config_key(a.key) &&
+          std::any_of(a.values.begin(), a.values.end(), [](const Value& x) { return x.is_null(); }))
+        report_unknown_null_key(a.key, a.key_location, d);
+}
+
 void expand_study(Study& s, const Value& file, const Value& base,
                   const std::vector<std::string>& sets, Diagnostics& d) {
   const Value* sweep = file.find("sweep");
   const std::vector<Group> groups = read_sweep(sweep, d);
   if (sweep) check_count(groups, *sweep, d);
+  const auto overrides = parse_overrides(sets);
+  check_overrides(overrides, groups, d);
+  check_swept_null_keys(groups, d);
   d.throw_if_any();
   for (const auto& g : groups)
     for (const auto& a : g.axes) s.swept_keys.push_back(a.key);
-  const auto overrides = parse_overrides(sets);
   const Expander expander(groups, base, overrides);
   const std::size_t n = expander.count();
   std::vector<std::string> ids;
@@ -645,13 +752,18 @@ Study load_study(const std::string& path, const std::vector<std::string>& set_ov
   s.path = path;
   Diagnostics d;
   Resolver r(d, &s.input_files);
-  const Value file = r.load_top(path);  // InputError for a missing or unreadable file
-  s.source_text = read_file(path);
+  // Read once: what is parsed is what is stored (/dev/stdin or a pipe cannot be read twice).
+  const Value file = r.load_top(path, &s.source_text);  // InputError if missing or unreadable
   s.name = fs::path(path).stem().string();
+  if (s.name.empty() || s.name.front() == '.') s.name = "study" + s.name;
   if (!file.is_map() || !file.find("study")) {
     Value tree = r.layers(file, path);
     d.throw_if_any();
-    for (const auto& a : set_overrides) apply_set(tree, a);
+    for (const auto& [key, v] : parse_overrides(set_overrides)) {
+      check_override_key(key, v, d);
+      set_path(tree, key, v);
+    }
+    d.throw_if_any();
     StudyCase c;
     c.id = sanitize_id(s.name);
     c.tree = std::move(tree);

@@ -239,7 +239,7 @@ std::string read_file(const std::string& path, std::size_t max_bytes) {
   return text;
 }
 
-Value load_yaml_file(const std::string& path) {
+std::string read_input_text(const std::string& path) {
   std::string text;
   try {
     text = read_file(path, kMaxInputFileBytes);
@@ -248,7 +248,14 @@ Value load_yaml_file(const std::string& path) {
   }
   if (text.find('\0') != std::string::npos)
     throw InputError(Diagnostic{path, 0, 0, "", "not a text file (contains NUL bytes)"});
-  return parse_yaml(text, path);
+  return text;
+}
+
+Value load_yaml_file(const std::string& path, std::string* text_read) {
+  std::string text = read_input_text(path);
+  Value v = parse_yaml(text, path);
+  if (text_read) *text_read = std::move(text);
+  return v;
 }
 
 // ---- output --------------------------------------------------------------------------------

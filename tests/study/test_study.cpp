@@ -129,9 +129,17 @@ TEST_CASE("command-line --set applies to every case after the study's set and sw
     CHECK(number_at(c.tree, "wing.chord") == 4);
     CHECK(number_at(c.tree, "wing.elements") == 8);  // over the study's set (6)
   }
-  const Study t = load_study(study_file("free_free.yaml"), {"wing.sweep=10"});
-  for (const auto& c : t.cases) CHECK(number_at(c.tree, "wing.sweep") == 10);  // over the sweep
-  CHECK(t.cases[0].id == "base_sweep=-45");  // ids still name the swept values
+  // Not over the sweep: every case would run at 10 while its id and /study/ showed the swept
+  // value. A swept key, a map holding one or a key inside one is refused, located.
+  for (const char* set : {"wing.sweep=10", "wing={sweep: 10}", "wing.sweep.x=1"}) {
+    const std::string message =
+        ccflutter::testing::input_error([&] { load_study(study_file("free_free.yaml"), {set}); });
+    INFO(set);
+    CHECK_THAT(message, Catch::Contains(std::string("--set ") + set + ":1:1: ") &&
+                            Catch::Contains("the study sweeps 'wing.sweep' (") &&
+                            Catch::Contains("free_free.yaml:7:13): --set cannot override a swept key"));
+  }
+  CHECK_NOTHROW(load_study(study_file("free_free.yaml"), {"wing.sweeps_x=1"}));  // no overlap
 }
 
 TEST_CASE("a study-less config is one case named by its file stem", "[study]") {

@@ -4,6 +4,8 @@
 // slope is zero). The YAML file format is read by the study layer; this is the data and lookup.
 
 #include <memory>
+#include <optional>
+#include <string_view>
 #include <string>
 #include <vector>
 
@@ -52,5 +54,13 @@ struct Airfoil {
 
 /// x_ac [chords aft of the LE] of a point: 1/4 - moment_slope/lift_slope; NaN where lift_slope = 0.
 double aero_center(const AirfoilPoint& p);
+
+/// A table as compact bytes (the parsed-table cache, docs/CONFIG.md): every field, doubles by
+/// their bits (decode gives the identical table).
+std::string encode_table(const AirfoilTable& table);
+/// The table of encode_table's bytes; nullopt for anything else (wrong magic or version, another
+/// byte order, inconsistent lengths, trailing bytes). Never throws on bad bytes, never reads past
+/// them, never allocates more than they hold.
+std::optional<AirfoilTable> decode_table(std::string_view bytes);
 
 }  // namespace ccflutter::aero

@@ -59,6 +59,11 @@ std::shared_ptr<const aero::AirfoilTable> parse_airfoil_table(const Value& tree,
 /// The keys a config may hold at `path` ("" = top level), for documentation and suggestions.
 std::vector<std::string> allowed_keys(const std::string& path);
 
+/// Whether the dotted path names a config key ("wing.chord", "wing.airfoil.file", "tail").
+bool is_config_key(const std::string& dotted);
+/// The keys allowed in the map at a dotted config path ("" = top level; empty if not a map).
+std::vector<std::string> allowed_keys_under(const std::string& dotted_map);
+
 /// Closest of `candidates` to `word` (edit distance <= 2 or a shared prefix), or "".
 std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates);
 

@@ -81,8 +81,12 @@ struct Value::Entry {
 /// Parse YAML text; problems (syntax, duplicate keys, aliases to unsupported nodes) throw
 /// InputError located in `origin`.
 Value parse_yaml(const std::string& text, const std::string& origin);
-/// Read and parse a file; a missing or unreadable file throws InputError naming it.
-Value load_yaml_file(const std::string& path);
+/// Read and parse a file; a missing or unreadable file throws InputError naming it. `text`, if
+/// given, receives what was read (the file is read once: /dev/stdin or a pipe cannot be re-read).
+Value load_yaml_file(const std::string& path, std::string* text = nullptr);
+/// Read a config, study or table file for parsing: at most kMaxInputFileBytes, no NUL bytes
+/// (InputError naming the file otherwise).
+std::string read_input_text(const std::string& path);
 /// Read a whole file into memory (throws IoError).
 std::string read_file(const std::string& path);
 /// Largest config, study or airfoil table file read [bytes]: yaml-cpp parses about 1.5 MB/s of
