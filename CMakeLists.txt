@@ -32,6 +32,23 @@ find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(fmt REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
+# Start-up time (issue 14): Debian's libhdf5.so needs libcurl (its read-only S3 driver) and with
+# it TLS, Kerberos and LDAP: 29 of the 54 shared libraries the executable loaded, about half of
+# what `ccflutter validate` cost. Debian's static archive links only the drivers ccflutter uses.
+option(CCFLUTTER_STATIC_HDF5 "Link Debian's static libhdf5 (faster start-up)" ON)
+set(CCFLUTTER_HDF5_LIBRARIES ${HDF5_C_LIBRARIES})
+if(CCFLUTTER_STATIC_HDF5)
+  list(GET HDF5_C_LIBRARIES 0 hdf5_first_library)
+  get_filename_component(hdf5_library_dir ${hdf5_first_library} DIRECTORY)
+  find_library(CCFLUTTER_HDF5_STATIC NAMES libhdf5_serial.a libhdf5.a
+               HINTS ${hdf5_library_dir} ${hdf5_library_dir}/.. NO_DEFAULT_PATH)
+  find_library(CCFLUTTER_SZ NAMES sz)
+  find_library(CCFLUTTER_Z NAMES z)
+  if(CCFLUTTER_HDF5_STATIC AND CCFLUTTER_SZ AND CCFLUTTER_Z)
+    set(CCFLUTTER_HDF5_LIBRARIES ${CCFLUTTER_HDF5_STATIC} ${CCFLUTTER_SZ} ${CCFLUTTER_Z}
+        ${CMAKE_DL_LIBS} m)
+  endif()
+endif()
 find_package(SuiteSparseCholmod REQUIRED)   # cmake/FindSuiteSparseCholmod.cmake (no config shipped)
 find_package(OpenSSL REQUIRED)            # SHA-256 for case keys and file content hashes
 find_package(nlohmann_json 3 REQUIRED)   # JSON output (summary --json, modes --json, ...)
@@ -80,7 +97,7 @@ target_include_directories(ccflutter_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_include_directories(ccflutter_core SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(ccflutter_core
   PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp TBB::tbb ${HDF5_C_LIBRARIES} SuiteSparse::cholmod OpenSSL::Crypto)
+  PRIVATE yaml-cpp TBB::tbb ${CCFLUTTER_HDF5_LIBRARIES} SuiteSparse::cholmod OpenSSL::Crypto)
 target_compile_definitions(ccflutter_core PRIVATE ${HDF5_DEFINITIONS})
 if(CCFLUTTER_MPI)
   find_package(MPI REQUIRED COMPONENTS C)
@@ -110,7 +127,7 @@ if(CCFLUTTER_TESTS)
       add_executable(test_${layer} ${layer_tests})
       target_compile_options(test_${layer} PRIVATE -Wall -Wextra)
       target_link_libraries(test_${layer} PRIVATE ccflutter_test_main yaml-cpp TBB::tbb nlohmann_json::nlohmann_json
-                            ${HDF5_C_LIBRARIES})
+                            ${CCFLUTTER_HDF5_LIBRARIES})
       target_include_directories(test_${layer} SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
       add_dependencies(test_${layer} ccflutter)
       # --warn NoTests: a name ctest cannot pass back to Catch (CatchAddTests splits names at
@@ -163,7 +180,7 @@ if(CCFLUTTER_FUZZ)
   add_executable(fuzz_config fuzz/fuzz_config.cpp
     src/core/error.cpp src/core/units.cpp src/core/atmosphere.cpp
     src/study/value.cpp src/study/config.cpp src/study/study.cpp src/study/loader.cpp
-    src/aero/airfoil_table.cpp)
+    src/aero/airfoil_table.cpp src/io/files.cpp)
   target_compile_features(fuzz_config PRIVATE cxx_std_17)
   target_include_directories(fuzz_config PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
   set(fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
