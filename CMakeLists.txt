@@ -11,6 +11,7 @@ option(CCFLUTTER_MPI "Build the MPI case distributor (Debian OpenMPI)" OFF)
 option(CCFLUTTER_TESTS "Build the Catch2 tests" ON)
 option(CCFLUTTER_BENCH "Build the Google Benchmark benchmarks" OFF)
 option(CCFLUTTER_FUZZ "Build the libFuzzer config-loader target (clang only)" OFF)
+option(CCFLUTTER_FUZZ_CLI "Build the libFuzzer command-line target (clang, with the sanitized library)" OFF)
 set(CCFLUTTER_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined or thread")
 
 # Unity (jumbo) build by default: Eigen, CLI11 and Catch2 are header-only, and compiling them once
@@ -109,6 +110,20 @@ endif()
 
 file(GLOB CCFLUTTER_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(ccflutter ${CCFLUTTER_CLI_SOURCES})
+if(CCFLUTTER_FUZZ_CLI)
+  # libFuzzer target of the command line (fuzz/fuzz_cli.cpp; scripts/ci_hardening.sh fuzz): the
+  # CLI sources but main.cpp, with coverage, on the library of this (sanitizer) build.
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CCFLUTTER_FUZZ_CLI needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(fuzz_cli_sources ${CCFLUTTER_CLI_SOURCES})
+  list(REMOVE_ITEM fuzz_cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/main.cpp)
+  add_executable(fuzz_cli fuzz/fuzz_cli.cpp ${fuzz_cli_sources})
+  target_compile_options(fuzz_cli PRIVATE -fsanitize=fuzzer)
+  target_link_options(fuzz_cli PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(fuzz_cli PRIVATE ccflutter::core CLI11::CLI11 yaml-cpp nlohmann_json::nlohmann_json)
+  target_compile_definitions(fuzz_cli PRIVATE CCFLUTTER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+endif()
 target_compile_options(ccflutter PRIVATE -Wall -Wextra)
 target_link_libraries(ccflutter PRIVATE ccflutter::core CLI11::CLI11 yaml-cpp nlohmann_json::nlohmann_json)
 

@@ -137,6 +137,49 @@ void BM_Study100x200(benchmark::State& state) {
   state.SetLabel("-j " + std::to_string(state.range(0)));
 }
 
+/// Seconds of computing `path` into `cache` (and `out`), then of a fully cached rerun: the
+/// robustness issue's "cost out of proportion" (a cached rerun of 2000 small cases cost as much
+/// as computing them). Through the runner as the CLI calls it, result file and manifest included.
+std::pair<double, double> compute_then_cached(const std::string& path, const std::string& cache_dir,
+                                              const std::string& out, int threads) {
+  const auto timed = [&] {
+    const auto start = std::chrono::steady_clock::now();
+    study::InputCache cache;
+    const auto loaded = study::load_and_validate(path, {}, cache);
+    study::RunOptions o;
+    o.threads = threads;
+    o.cache_dir = cache_dir;
+    o.output = out;
+    const auto plan = study::plan_study(loaded, o, cache, &o.study_key);
+    std::atomic<bool> stop{false};
+    study::run_study(loaded, plan, o, stop, study::RunObserver{});
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  std::filesystem::remove_all(cache_dir);
+  const double compute = timed();
+  return {compute, timed()};
+}
+
+void BM_CachedRerun(benchmark::State& state) {
+  // 2000 small cases (8 elements, 12 airspeeds; 40 sweeps x 50 pitch inertias) with -j 2:
+  // computed, then rerun from the cache. Manual time: the cached rerun; counter: its ratio.
+  const auto dir = std::filesystem::temp_directory_path() / "ccflutter_bench_cached";
+  std::filesystem::create_directories(dir);
+  const auto path = dir / "small2000.yaml";
+  std::ofstream(path) << "study: small2000\nbase: " << kSource << "/configs/baseline.yaml\n"
+                      << "set: {wing.elements: 8, flight.velocity: {start: 100, stop: 600, num: 12}}\n"
+                      << "sweep:\n  product:\n    wing.sweep: {start: -20, stop: 20, num: 40}\n"
+                      << "    fuselage.pitch_inertia: {start: 20000, stop: 40000, num: 50}\n";
+  for (auto _ : state) {
+    const auto [compute, cached] = compute_then_cached(path.string(), (dir / "cache").string(),
+                                                       (dir / "out.h5").string(), 2);
+    state.SetIterationTime(cached);
+    state.counters["compute_s"] = compute;
+    state.counters["cached_over_compute"] = cached / compute;
+  }
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 
 BENCHMARK(BM_StateMatrixAssembly)->Arg(10)->Arg(20)->Arg(40)->Arg(80)->Arg(160)->Arg(320)->Unit(benchmark::kMicrosecond);
@@ -147,5 +190,6 @@ BENCHMARK(BM_PerAirspeed)->Arg(10)->Arg(20)->Arg(40)->Arg(80)->Arg(160)->Arg(320
 BENCHMARK(BM_WholeCase)->Arg(10)->Arg(20)->Arg(40)->Arg(80)->Arg(160)->Arg(320)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_PaperStudies)->Arg(1)->Arg(2)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_Study100x200)->Arg(2)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_CachedRerun)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
 
 BENCHMARK_MAIN();

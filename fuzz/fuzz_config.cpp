@@ -33,7 +33,10 @@ constexpr std::size_t kMaxValidatedCases = 64;
 // Shared by all inputs, as by all cases of one study: the seeds' 380 kB CC17 airfoil table is
 // parsed once, not once per input (it would cost most of every iteration).
 study::InputCache& cache() {
-  static study::InputCache c;
+  static study::InputCache c = [] {
+    ::setenv("CCFLUTTER_TABLE_CACHE", "", 1);  // no parsed-table cache files from fuzzing
+    return study::InputCache();
+  }();
   return c;
 }
 

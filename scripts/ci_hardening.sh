@@ -7,13 +7,17 @@
 #   tsan  ThreadSanitizer build (clang) in build-tsan/ of ccflutter and test_integration; the runner tests
 #         (test_integration "[runner]~[cache]"), which drive build-tsan/ccflutter itself
 #   fuzz  libFuzzer target fuzz_config (clang, build-fuzz/) on a copy of fuzz/corpus for
-#         FUZZ_SECONDS (60); a crash leaves its input in build-fuzz/artifacts/
+#         FUZZ_SECONDS (60); a crash leaves its input in build-fuzz/artifacts/. Then the
+#         command-line target fuzz_cli (built in build-asan/ on its sanitized library, so after
+#         the asan stage only the CLI sources compile) on fuzz/corpus_cli for FUZZ_CLI_SECONDS
+#         (30); artifacts in build-asan/fuzz-artifacts/
 # Only the targets a stage needs are built. Each stage prints its time; the first failure stops.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 JOBS=${JOBS:-$(nproc 2>/dev/null || echo 2)}
 FUZZ_SECONDS=${FUZZ_SECONDS:-60}
+FUZZ_CLI_SECONDS=${FUZZ_CLI_SECONDS:-30}
 # clang at -O1 -g1 (assertions on): sanitizer builds compile much faster than at -O2 -g and still
 # run the tests in reasonable time; line tables are enough for the reports' stacks. clang, not gcc:
 # gcc's UBSan instrumentation of the Eigen-heavy sources doubled the ASan build (609 s against
@@ -35,8 +39,13 @@ stage() {  # stage NAME COMMAND...: run, time, remember
   echo "=== hardening: $name done in $((end - start)) s" >&2
 }
 
+asan_configure() {
+  cmake -S . -B build-asan "${SANITIZER_CMAKE[@]}" -DCCFLUTTER_SANITIZE=address,undefined \
+    -DCCFLUTTER_FUZZ_CLI=ON >/dev/null
+}
+
 asan_build() {
-  cmake -S . -B build-asan "${SANITIZER_CMAKE[@]}" -DCCFLUTTER_SANITIZE=address,undefined >/dev/null
+  asan_configure
   cmake --build build-asan -j "$JOBS" --target "${UNIT_TESTS[@]}"
 }
 
@@ -85,13 +94,28 @@ fuzz_run() {
     -print_final_stats=1 -artifact_prefix=build-fuzz/artifacts/ build-fuzz/corpus fuzz/corpus
 }
 
+fuzz_cli_build() {
+  asan_configure
+  cmake --build build-asan -j "$JOBS" --target fuzz_cli
+}
+
+fuzz_cli_run() {
+  rm -rf build-asan/fuzz-corpus build-asan/fuzz-artifacts
+  mkdir -p build-asan/fuzz-corpus build-asan/fuzz-artifacts
+  ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+    build-asan/fuzz_cli -max_total_time="$FUZZ_CLI_SECONDS" -timeout=10 -rss_limit_mb=2048 \
+    -print_final_stats=1 -artifact_prefix=build-asan/fuzz-artifacts/ build-asan/fuzz-corpus \
+    fuzz/corpus_cli
+}
+
 stages=("$@")
 [ ${#stages[@]} -gt 0 ] || stages=(asan tsan fuzz)
 for s in "${stages[@]}"; do
   case "$s" in
     asan) stage "asan build" asan_build; stage "asan+ubsan unit tests" asan_test ;;
     tsan) stage "tsan build" tsan_build; stage "tsan runner tests" tsan_test ;;
-    fuzz) stage "fuzz build" fuzz_build; stage "fuzz ${FUZZ_SECONDS} s" fuzz_run ;;
+    fuzz) stage "fuzz build" fuzz_build; stage "fuzz ${FUZZ_SECONDS} s" fuzz_run
+          stage "fuzz_cli build" fuzz_cli_build; stage "fuzz_cli ${FUZZ_CLI_SECONDS} s" fuzz_cli_run ;;
     *) echo "usage: $0 [asan] [tsan] [fuzz]" >&2; exit 2 ;;
   esac
 done

@@ -35,4 +35,8 @@ double parse_number(const std::string& option, const std::string& text, const st
 /// Run `body`, mapping exceptions to exit codes and printing them to stderr.
 int guarded(const std::function<int()>& body);
 
+/// Parse `ccflutter ARGS...` and run the command: its exit code (main.cpp adds the signal
+/// handlers and the check of standard output; the fuzz target calls this directly).
+int run_command_line(int argc, char** argv);
+
 }  // namespace ccflutter::cli

@@ -115,13 +115,13 @@ void remove_temporaries_in_progress() noexcept {
     if (g_slot_state[i].load() == kReady) ::unlink(g_slot_path[i]);
 }
 
-void write_file_atomically(const std::string& path, std::string_view bytes) {
+void write_file_atomically(const std::string& path, std::string_view bytes, Durability durability) {
   Temporary tmp(temporary_name(path));
   const int fd = ::open(tmp.path().c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   if (fd < 0) throw IoError(fmt::format("cannot write '{}': {}", path, reason(errno)));
   try {
     write_all(fd, path, bytes);
-    if (::fsync(fd) != 0)
+    if (durability == Durability::Durable && ::fsync(fd) != 0)
       throw IoError(fmt::format("cannot write '{}' (fsync): {}", path, reason(errno)));
   } catch (...) {
     ::close(fd);
@@ -132,7 +132,7 @@ void write_file_atomically(const std::string& path, std::string_view bytes) {
   if (::rename(tmp.path().c_str(), path.c_str()) != 0)
     throw IoError(fmt::format("cannot rename '{}' to '{}': {}", tmp.path(), path, reason(errno)));
   tmp.commit();
-  sync_folder(path);
+  if (durability == Durability::Durable) sync_folder(path);
 }
 
 // ---- ReadableFile -----------------------------------------------------------------------------

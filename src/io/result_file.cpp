@@ -551,7 +551,7 @@ h5::File open_checked(const std::string& path, bool seal_required) {
 // same folder, fsync, rename): a crash never leaves a truncated file under the final name, and
 // every write error (a full disk) is an IoError naming the file, never a crash in libhdf5.
 void atomic_write(const std::string& path, const std::function<void(const h5::File&)>& body,
-                  std::size_t expected_bytes) {
+                  std::size_t expected_bytes, Durability durability) {
   std::string image;
   {
     h5::File f = h5::File::create_in_memory(path, kUserBlock,
@@ -559,7 +559,7 @@ void atomic_write(const std::string& path, const std::function<void(const h5::Fi
     body(f);
     image = f.close_to_image();
   }
-  write_file_atomically(path, sealed_file(image));
+  write_file_atomically(path, sealed_file(image), durability);
 }
 
 // Run a reader; any failure becomes a ResultFileError carrying the full message.
@@ -588,7 +588,7 @@ void write_result_file(const std::string& path, const ResultFile& file) {
     write_study(f, file, cases);
     Group group = f.create_group("cases");
     for (const auto* c : cases) write_case_group(group, *c);
-  }, expected);
+  }, expected, Durability::Durable);
 }
 
 ResultFile read_result_file(const std::string& path) {
@@ -620,7 +620,7 @@ void write_case_entry(const std::string& path, const ResultCase& c) {
     set_units(p.write_strings("keys", keys), "");
     set_units(p.write_strings("values", values), "");
     write_case_group(f.create_group("cases"), c);
-  }, 8 * static_cast<std::size_t>(c.result.damping.size()) * 6 + 8192);
+  }, 8 * static_cast<std::size_t>(c.result.damping.size()) * 6 + 8192, Durability::Sealed);
 }
 
 ResultCase read_case_entry(const std::string& path) {

@@ -872,7 +872,7 @@ std::shared_ptr<const aero::AirfoilTable> cached_table(const std::string& folder
     const std::string_view body(bytes.data(), bytes.size() - 128);
     if (std::string_view(bytes).substr(bytes.size() - 128, 64) != hash ||
         std::string_view(bytes).substr(bytes.size() - 64) !=
-            sha256_hex(std::string(bytes, 0, bytes.size() - 64)))
+            sha256_hex(bytes.substr(0, bytes.size() - 64)))
       return nullptr;
     auto table = aero::decode_table(body);
     if (!table || !table->problems().empty()) return nullptr;
@@ -889,7 +889,7 @@ void store_table(const std::string& folder, const std::string& hash, const aero:
     fs::create_directories(folder, ec);
     std::string bytes = aero::encode_table(t) + hash;
     bytes += sha256_hex(bytes);
-    io::write_file_atomically(table_cache_file(folder, hash), bytes);
+    io::write_file_atomically(table_cache_file(folder, hash), bytes, io::Durability::Sealed);
   } catch (const std::exception&) {
     // best effort (see above)
   }

@@ -446,8 +446,20 @@ RunReport run_study_with(const LoadedStudy& study, const std::vector<PlannedCase
   }, checkpoint);
 
   const io::ResultFile file = assemble(true);
-  write(file);
-  if (!options.cache_dir.empty() && cache_writable) update_manifest(study, file, options, observer);
+  {
+    // The manifest beside the result file: each ends with an fsync (8 to 27 ms on a VM disk),
+    // so they overlap. update_manifest never throws; `file` is only read by both.
+    std::thread manifest;
+    if (!options.cache_dir.empty() && cache_writable)
+      manifest = std::thread([&] { update_manifest(study, file, options, observer); });
+    struct Join {
+      std::thread& t;
+      ~Join() {
+        if (t.joinable()) t.join();
+      }
+    } join{manifest};
+    write(file);
+  }
   report.interrupted = !file.complete || stopped(options);  // a stop may come up to the end
   return report;
 }

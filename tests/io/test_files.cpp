@@ -26,7 +26,7 @@ using ccflutter::testing::temp_dir;
 using ccflutter::testing::write_bytes;
 namespace fs = std::filesystem;
 
-TEST_CASE("an atomic write replaces the file whole; a failure names the file and leaves nothing",
+TEST_CASE("an atomic write replaces the file whole, a failure names the file and leaves nothing",
           "[io][files]") {
   const auto dir = temp_dir("io_files_atomic");
   const std::string path = (dir / "a.txt").string();
@@ -133,7 +133,7 @@ TEST_CASE("an in-memory HDF5 image opens like the file, also two at once under o
                     Catch::Contains("junk.h5"));
 }
 
-TEST_CASE("the seal records the size; a file sealed before the size was recorded still reads",
+TEST_CASE("the seal records the size, and a file sealed before the size was recorded still reads",
           "[io][files]") {
   const auto dir = temp_dir("io_files_seal");
   const std::string path = (dir / "r.h5").string();

@@ -30,11 +30,19 @@ std::optional<FileId> file_id(const std::string& path);
 /// rename is atomic; the pid tells a live writer's temporary from a dead one's).
 std::string temporary_name(const std::string& path);
 
-/// Write `bytes` atomically to `path`: written in full to temporary_name(path), fsync'd, renamed
-/// over `path`, the folder fsync'd (best effort). Throws IoError naming the file and the reason;
+/// How much a write waits for the disk. Durable: the file is fsync'd before the rename and its
+/// folder after (the result files and manifests: what the user keeps). Sealed: no fsync, for
+/// files whose content checks itself (cache entries, parsed tables: after a power cut a torn
+/// one is found by its size and seal and recomputed); on a VM disk an fsync took 8 to 27 ms,
+/// two per cache entry were most of the wall time of a study of small cases.
+enum class Durability { Durable, Sealed };
+
+/// Write `bytes` atomically to `path`: written in full to temporary_name(path), (fsync'd,) renamed
+/// over `path`(, the folder fsync'd, best effort). Throws IoError naming the file and the reason;
 /// the temporary is removed then. `path` itself must not be a directory or a device (see
 /// check_output_path): a rename replaces whatever has the name.
-void write_file_atomically(const std::string& path, std::string_view bytes);
+void write_file_atomically(const std::string& path, std::string_view bytes,
+                           Durability durability = Durability::Durable);
 
 /// Remove every registered temporary now: async-signal-safe (unlink only), for signal handlers
 /// that end the process.

@@ -75,8 +75,9 @@ void write_result_file(const std::string& path, const ResultFile& file);
 /// Read a result file; every field as written (doubles bit for bit). ResultFileError.
 ResultFile read_result_file(const std::string& path);
 
-/// One case in its own small file (the run cache), atomically, with a SHA-256 checksum of its
-/// content (attribute "checksum" = "sha256:<hex>").
+/// One case in its own small file (the run cache), atomically but without fsync (its seal finds
+/// a torn file after a power cut), with a SHA-256 checksum of its content (attribute
+/// "checksum" = "sha256:<hex>").
 void write_case_entry(const std::string& path, const ResultCase& c);
 /// Read a case entry; ResultFileError if truncated, corrupted, foreign or the checksum differs.
 ResultCase read_case_entry(const std::string& path);
