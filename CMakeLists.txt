@@ -42,15 +42,48 @@ if(CCFLUTTER_SANITIZE)
   add_link_options(-fsanitize=${CCFLUTTER_SANITIZE})
 endif()
 
-# Version and commit, recorded as provenance in every result file.
+# Version and commit, recorded as provenance in every result file and case ("-dirty" when tracked
+# files differ from the commit; `make build` reconfigures, so this is current at every build).
 execute_process(COMMAND git rev-parse HEAD
                 WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
                 OUTPUT_VARIABLE CCFLUTTER_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
                 ERROR_QUIET)
 if(NOT CCFLUTTER_GIT_COMMIT)
   set(CCFLUTTER_GIT_COMMIT "unknown")
+else()
+  execute_process(COMMAND git status --porcelain --untracked-files=no
+                  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                  OUTPUT_VARIABLE ccflutter_git_changes OUTPUT_STRIP_TRAILING_WHITESPACE
+                  ERROR_QUIET)
+  if(ccflutter_git_changes)
+    string(APPEND CCFLUTTER_GIT_COMMIT "-dirty")
+  endif()
 endif()
 configure_file(cmake/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp @ONLY)
+
+# The numerics hash in every case key (docs/DESIGN.md §4): computed at build time from the
+# sources of cmake/numerics_sources.cmake and the toolchain, so that no one has to remember to
+# bump a version when a result changes. Its own source is kept out of the unity build: a new
+# hash recompiles one small file.
+include(numerics_sources)
+ccflutter_numerics_sources(${CMAKE_CURRENT_SOURCE_DIR} ccflutter_numerics_relative)
+list(TRANSFORM ccflutter_numerics_relative PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/
+     OUTPUT_VARIABLE ccflutter_numerics_sources)
+string(TOUPPER "${CMAKE_BUILD_TYPE}" ccflutter_build_type)
+set(CCFLUTTER_TOOLCHAIN
+    "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} [${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${ccflutter_build_type}}] Eigen ${Eigen3_VERSION}")
+set(ccflutter_numerics_cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/numerics_hash.cpp)
+add_custom_command(
+  OUTPUT ${ccflutter_numerics_cpp}
+  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR} "-DTOOLCHAIN=${CCFLUTTER_TOOLCHAIN}"
+          -DOUTPUT=${ccflutter_numerics_cpp}
+          -DMANIFEST=${CMAKE_CURRENT_BINARY_DIR}/generated/numerics_manifest.txt
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/numerics_hash.cmake
+  DEPENDS ${ccflutter_numerics_sources} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/numerics_hash.cmake
+          ${CMAKE_CURRENT_SOURCE_DIR}/cmake/numerics_sources.cmake
+  COMMENT "Numerics hash of the sources that can change a result"
+  VERBATIM)
+set_source_files_properties(${ccflutter_numerics_cpp} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 file(GLOB_RECURSE CCFLUTTER_CORE_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.cpp
@@ -72,7 +105,8 @@ target_link_libraries(ccflutter_mpi PRIVATE Eigen3::Eigen fmt::fmt nlohmann_json
                       yaml-cpp TBB::tbb)
 
 add_library(ccflutter_core STATIC ${CCFLUTTER_CORE_SOURCES}
-            ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp $<TARGET_OBJECTS:ccflutter_mpi>)
+            ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp ${ccflutter_numerics_cpp}
+            $<TARGET_OBJECTS:ccflutter_mpi>)
 add_library(ccflutter::core ALIAS ccflutter_core)
 target_compile_features(ccflutter_core PUBLIC cxx_std_17)
 target_compile_options(ccflutter_core PRIVATE -Wall -Wextra)
@@ -103,7 +137,9 @@ if(CCFLUTTER_TESTS)
   target_link_libraries(ccflutter_test_main PUBLIC Catch2::Catch2 ccflutter::core)
   target_compile_definitions(ccflutter_test_main PUBLIC
     CCFLUTTER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-    CCFLUTTER_EXECUTABLE="$<TARGET_FILE:ccflutter>")
+    CCFLUTTER_EXECUTABLE="$<TARGET_FILE:ccflutter>"
+    CCFLUTTER_CMAKE_COMMAND="${CMAKE_COMMAND}"
+    CCFLUTTER_NUMERICS_MANIFEST="${CMAKE_CURRENT_BINARY_DIR}/generated/numerics_manifest.txt")
   foreach(layer core structure aero stability study io integration regression)
     file(GLOB layer_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/${layer}/test_*.cpp)
     if(layer_tests)
@@ -129,6 +165,10 @@ if(CCFLUTTER_TESTS)
                        PROPERTIES TIMEOUT 900)
   add_test(NAME "scripts: plot_study.py draws every plot of a result file"
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/test_plot_study.sh
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests/regression/baselines/reg_fig10_aircraft_sweep_at_cg.h5
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  add_test(NAME "scripts: make_report.py reaches every verdict of every claim from synthetic files"
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/test_make_report.sh $<TARGET_FILE:ccflutter>
                    ${CMAKE_CURRENT_SOURCE_DIR}/tests/regression/baselines/reg_fig10_aircraft_sweep_at_cg.h5
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 endif()

@@ -15,6 +15,7 @@
 
 #include "commands.hpp"
 #include "ccflutter/study/mpi_runner.hpp"
+#include "ccflutter/study/plan_checks.hpp"
 #include "ccflutter/study/runner.hpp"
 
 namespace ccflutter::cli {
@@ -57,14 +58,16 @@ class Progress {
   void finished(const study::PlannedCase& p, const stability::CaseResult& r, double seconds) {
     std::lock_guard<std::mutex> lock(mutex_);
     ++done_;
-    if (r.status != stability::CaseStatus::Ok) ++failed_;
-    if (quiet_) return;
-    if (verbose_ || r.status != stability::CaseStatus::Ok) {
+    const bool failed = r.status != stability::CaseStatus::Ok;
+    if (failed) ++failed_;
+    // -q silences progress, never errors: a failed case always gets its line with the reason.
+    if (failed || (verbose_ && !quiet_)) {
       clear_line();
       std::cerr << fmt::format("case {} {}: {} in {:.2f} s{}\n", p.index, p.id,
                                stability::to_string(r.status), seconds,
                                r.message.empty() ? "" : " (" + r.message + ")");
     }
+    if (quiet_) return;
     const auto now = std::chrono::steady_clock::now();
     if (tty_ || std::chrono::duration<double>(now - last_).count() >= 5.0 || done_ == to_run_) {
       last_ = now;
@@ -186,6 +189,11 @@ int run(const RunArgs& a, const std::string& command_line) {
   o.command_line = command_line;
   if (!a.shard.empty()) parse_shard(a.shard, o);
   const auto plan = study::plan_study(loaded, o, cache);
+  // Cases of this shard that will fail for a reason the config shows (study/plan_checks.hpp).
+  std::vector<study::CaseProblem> problems;
+  for (const auto& p : plan)
+    if (auto problem = study::case_problem(loaded.study.cases.at(p.index), loaded.configs.at(p.index)))
+      problems.push_back(std::move(*problem));
 
   if (a.dry_run) {
     int to_run = 0;
@@ -195,8 +203,16 @@ int run(const RunArgs& a, const std::string& command_line) {
     }
     std::cout << fmt::format("{} cases: {} to run, {} cached\n", plan.size(), to_run,
                              plan.size() - to_run);
+    if (!problems.empty()) study::throw_plan_problems(problems, plan.size());  // exit 2
     return kOk;
   }
+  // A run computes the study anyway (the other cases' results are kept; these fail, exit 1),
+  // but says so first, -q or not.
+  for (const auto& p : problems) std::cerr << "warning: " << p.diagnostic.str() << '\n';
+  if (!problems.empty())
+    std::cerr << fmt::format("warning: {} of {} case(s) will fail for a reason the config shows "
+                             "(ccflutter validate lists them); computing the study anyway\n",
+                             problems.size(), plan.size());
   if (!a.depfile.empty()) write_depfile(a.depfile, o.output, loaded);
 
   install_signal_handlers();
@@ -238,16 +254,19 @@ Command add_run(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   sub->add_flag("--force", a->force, "recompute cached cases");
   sub->add_flag("--dry-run", a->dry_run,
-                "print 'INDEX ID KEY NEW|CACHED|CHANGED' per case and the totals, run nothing");
+                "print 'INDEX ID KEY NEW|CACHED|CHANGED' per case and the totals, run nothing; "
+                "exit 2 listing the cases that will fail (as validate does)");
   sub->add_option("--shard", a->shard, "I/N: run only cases with index mod N == I (join with merge)");
   sub->add_option("--cache", a->cache, "cache folder, one file per case key")
       ->capture_default_str();
   sub->add_flag("--no-cache", a->no_cache, "neither read nor write the cache");
   sub->add_option("--set", a->sets, "override key.path=value (a YAML value) in every case");
   sub->add_option("--depfile", a->depfile, "write a make dependency file of the inputs");
-  sub->add_flag("-q,--quiet", a->quiet, "no progress output");
+  sub->add_flag("-q,--quiet", a->quiet, "no progress output (failed cases and warnings still print)");
   sub->add_flag("-v,--verbose", a->verbose, "a line per finished case");
   sub->footer(
+      "Cases that will fail for a reason the config shows (an airspeed below the compressible\n"
+      "model's normal Mach 0.05, C_mu or Mach off the airfoil table) are listed before the run.\n"
       "Exit codes: 0 ok, 1 some cases failed (file written, cases marked), 2 invalid input,\n"
       "3 internal or I/O error, 130 interrupted (completed cases kept in the cache and in the\n"
       "output file, marked complete=false).");

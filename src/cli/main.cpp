@@ -73,7 +73,8 @@ int main(int argc, char** argv) {
       "ccflutter: aeroelastic stability of aircraft with circulation-control wings.\n"
       "Root loci of the modes against airspeed, flutter and divergence points, batch studies."};
   app.set_version_flag("--version", std::string(ccflutter::software_version()) + " (" +
-                                        ccflutter::git_commit() + ")");
+                                        ccflutter::git_commit() + ") numerics " +
+                                        ccflutter::numerics_hash());
   app.require_subcommand(1);
   std::vector<Command> commands;
   for (const auto factory : registered_commands()) commands.push_back(factory(app));

@@ -147,6 +147,9 @@ void write_case_attributes(const Group& g, const ResultCase& c) {
   g.write_attribute("status", stability::to_string(c.result.status));
   g.write_attribute("message", c.result.message);
   g.write_attribute("units", to_string(c.result.units));
+  g.write_attribute("software_version",
+                    c.software_version.empty() ? software_version() : c.software_version);
+  g.write_attribute("git_commit", c.git_commit.empty() ? git_commit() : c.git_commit);
 }
 
 // The curves against airspeed; velocity is the dimension scale of their first dimension.
@@ -295,6 +298,9 @@ void read_case_attributes(const Group& g, ResultCase& c) {
   const std::string units = g.read_string_attribute("units");
   if (units != "US" && units != "SI") g.fail("unknown units '" + units + "'");
   r.units = units == "US" ? UnitSystem::US : UnitSystem::SI;
+  // Per-case provenance (files written before it have none: the caller fills in the root's).
+  if (g.has_attribute("software_version")) c.software_version = g.read_string_attribute("software_version");
+  if (g.has_attribute("git_commit")) c.git_commit = g.read_string_attribute("git_commit");
 }
 
 ResultCase read_case_group(const Group& g) {
@@ -432,6 +438,8 @@ void read_cases(const h5::File& f, ResultFile& rf) {
     if (c.id != ids[i]) cases.fail(fmt::format("case '{}' has id attribute '{}'", ids[i], c.id));
     for (std::size_t k = 0; k < rf.swept_keys.size(); ++k)
       c.parameters.emplace_back(rf.swept_keys[k], values[k][i]);
+    if (c.software_version.empty()) c.software_version = rf.software_version;
+    if (c.git_commit.empty()) c.git_commit = rf.git_commit;
     rf.cases.push_back(std::move(c));
   }
   rf.study_cases =
@@ -594,6 +602,8 @@ ResultCase read_case_entry(const std::string& path) {
     if (names.size() != 1) cases.fail(fmt::format("expected one case, found {}", names.size()));
     ResultCase c = read_case_group(cases.open_group(names.front()));
     for (std::size_t k = 0; k < keys.size(); ++k) c.parameters.emplace_back(keys[k], values[k]);
+    if (c.software_version.empty()) c.software_version = f.read_string_attribute("software_version");
+    if (c.git_commit.empty()) c.git_commit = f.read_string_attribute("git_commit");
     const std::string stored = f.read_string_attribute("checksum");
     const std::string actual = "sha256:" + case_checksum(c);
     if (stored != actual)

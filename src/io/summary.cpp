@@ -32,7 +32,13 @@ json crossings_json(const stability::CaseResult& r) {
   return out;
 }
 
-json case_json(const ResultCase& c) {
+/// Whether a case was computed by another build than the file's (a cached case, DESIGN §5).
+bool other_build(const ResultFile& file, const ResultCase& c) {
+  return (!c.software_version.empty() && c.software_version != file.software_version) ||
+         (!c.git_commit.empty() && c.git_commit != file.git_commit);
+}
+
+json case_json(const ResultFile& file, const ResultCase& c) {
   const auto& r = c.result;
   json modes = json::array();
   for (std::size_t j = 0; j < r.mode_label.size(); ++j)
@@ -55,6 +61,8 @@ json case_json(const ResultCase& c) {
             {"crossings", crossings_json(r)},
             {"min_damping", min_damping}};
   if (r.status == CaseStatus::Failed) j["message"] = r.message;
+  if (other_build(file, c))  // added key: present only where the case's build is not the file's
+    j["computed_by"] = {{"software_version", c.software_version}, {"git_commit", c.git_commit}};
   return j;
 }
 
@@ -105,7 +113,7 @@ std::string min_damping_text(const stability::CaseResult& r, const std::string& 
 
 nlohmann::json summary_json(const ResultFile& file) {
   json cases = json::array();
-  for (const auto& c : file.cases) cases.push_back(case_json(c));
+  for (const auto& c : file.cases) cases.push_back(case_json(file, c));
   return {{"schema", "ccflutter-summary"},
           {"version", 1},
           {"study", file.study_name},
@@ -122,6 +130,9 @@ std::string summary_text(const ResultFile& file) {
     const auto& r = c.result;
     out += "\n" + header_line(c);
     if (r.status == CaseStatus::Failed) out += "  failed: " + r.message + "\n";
+    if (other_build(file, c))
+      out += fmt::format("  computed by ccflutter {} ({}), not the file's build (from the cache)\n",
+                         c.software_version, c.git_commit);
     const std::string v = unit_names(r.units).velocity;
     out += modes_text(r);
     if (r.status == CaseStatus::Ok || !r.crossings.empty()) out += crossings_text(r, v);

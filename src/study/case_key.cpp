@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "ccflutter/core/version.hpp"
+
 namespace ccflutter::study {
 
 namespace {
@@ -40,10 +42,14 @@ Value physical_config(const Value& resolved_tree, InputCache& cache) {
   return v;
 }
 
-std::string case_key(const Value& resolved_tree, InputCache& cache) {
-  const std::string text = fmt::format("ccflutter case key\nnumerics {}\n{}", kNumericsVersion,
+std::string case_key(const Value& resolved_tree, InputCache& cache, const std::string& numerics) {
+  const std::string text = fmt::format("ccflutter case key\nnumerics {}\n{}", numerics,
                                        canonical(physical_config(resolved_tree, cache)));
   return sha256_hex(text);
+}
+
+std::string case_key(const Value& resolved_tree, InputCache& cache) {
+  return case_key(resolved_tree, cache, numerics_hash());
 }
 
 }  // namespace ccflutter::study

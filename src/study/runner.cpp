@@ -233,7 +233,10 @@ std::vector<PlannedCase> plan_study(const LoadedStudy& study, const RunOptions& 
   std::vector<PlannedCase> plan;
   for (const auto& c : study.study.cases) {
     if (c.index % options.shard_count != options.shard_index) continue;
-    PlannedCase p{c.index, c.id, case_key(c.tree, cache), CaseSource::New, true};
+    PlannedCase p{c.index, c.id,
+                  options.numerics.empty() ? case_key(c.tree, cache)
+                                           : case_key(c.tree, cache, options.numerics),
+                  CaseSource::New, true};
     if (!options.cache_dir.empty() && cache_entry_exists(options.cache_dir, p.key)) {
       p.source = CaseSource::Cached;
     } else {
@@ -279,6 +282,8 @@ RunReport run_study_with(const LoadedStudy& study, const std::vector<PlannedCase
         throw io::ResultFileError(fmt::format("{}: holds the case of key {}",
                                               cache_entry_path(options.cache_dir, p.key), entry.key));
       results[i] = make_result_case(study.study.cases[p.index], p.key, std::move(entry.result));
+      results[i]->software_version = entry.software_version;  // a cached case keeps the
+      results[i]->git_commit = entry.git_commit;              // provenance of its computation
       ++report.cached;
     } catch (const std::exception& e) {
       observer.warning(fmt::format("cache entry of case {} ({}) is unreadable, recomputing: {}",

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "../test_support.hpp"
+#include "ccflutter/core/version.hpp"
 #include "ccflutter/study/case_key.hpp"
 #include "ccflutter/study/study.hpp"
 #include "study_test_support.hpp"
@@ -46,7 +47,16 @@ TEST_CASE("a case key is a SHA-256 hex digest", "[study]") {
   const auto keys = keys_of(repo_file("configs/baseline.yaml"));
   REQUIRE(keys.size() == 1);
   CHECK(std::regex_match(keys[0], std::regex("[0-9a-f]{64}")));
-  CHECK(kNumericsVersion >= 1);
+}
+
+TEST_CASE("the key is made with this build's numerics hash", "[study]") {
+  // The numerics hash itself and the effect of a changed numerics source: test_numerics_hash.cpp.
+  CHECK(std::regex_match(std::string(numerics_hash()), std::regex("[0-9a-f]{64}")));
+  InputCache cache;
+  for (const auto& c : load_study(study_file("sweep24.yaml")).cases) {
+    CHECK(case_key(c.tree, cache) == case_key(c.tree, cache, numerics_hash()));
+    CHECK(case_key(c.tree, cache) != case_key(c.tree, cache, std::string(64, '0')));
+  }
 }
 
 TEST_CASE("equivalent study files give the same keys", "[study]") {

@@ -9,7 +9,9 @@
 //   /study/case_id[n], case_key[n], status[n]; one dataset per swept key named by the dotted
 //                key: double if every value is a plain number (attr yaml_text keeps the texts),
 //                else strings; attr swept_keys lists them in order
-//   /cases/<id>/ attrs id, index, key, status ("ok"/"failed"), message, units ("US"/"SI");
+//   /cases/<id>/ attrs id, index, key, status ("ok"/"failed"), message, units ("US"/"SI"),
+//                software_version and git_commit of the build that computed the case (a case
+//                from the cache keeps those of its cache entry; files without them: the root's);
 //                config_yaml, velocity (dimension scale of the [nV, ...] datasets), mach,
 //                eigenvalue {r, i}, damping, frequency, mode_label, natural_frequency,
 //                tracking_confidence, tracking_flagged (int8), crossings and min_damping
@@ -42,6 +44,9 @@ struct ResultCase {
   /// Swept key -> value as YAML text ("45", "base"); one per ResultFile::swept_keys, in its order.
   std::vector<std::pair<std::string, std::string>> parameters;
   stability::CaseResult result;
+  /// The build that computed this case ("" = this build's, on writing). A cached case keeps the
+  /// values of its cache entry, so old numbers never appear under a new commit.
+  std::string software_version, git_commit;
 };
 
 /// The whole output of one study run (or of one shard of it).

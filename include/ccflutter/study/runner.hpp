@@ -27,6 +27,9 @@ struct RunOptions {
   std::string cache_dir = "results/.cache";  ///< "" disables the cache
   std::string output;                        ///< result file
   std::string command_line;                  ///< provenance
+  /// Numerics hash the case keys are computed with; "" = this build's (ccflutter::numerics_hash()).
+  /// Another value plans as a build with other numerics sources would (tests of the key).
+  std::string numerics;
 };
 
 enum class CaseSource { New, Cached, Changed };  ///< Changed: the id is cached under another key
