@@ -26,7 +26,7 @@ results/plots/.stamp: $(RESULTS) scripts/plot_study.py
 	@$(PYTHON) scripts/plot_study.py $(RESULTS) -o results/plots > results/plots/index.txt
 	@touch $@
 
-results/REPORT.md: $(RESULTS) results/plots/.stamp scripts/make_report.py
+results/REPORT.md: $(RESULTS) results/plots/.stamp scripts/make_report.py scripts/claims.yaml
 	@$(PYTHON) scripts/make_report.py --results results --plots results/plots -o $@
 
 -include $(wildcard $(DEPDIR)/*.d)
