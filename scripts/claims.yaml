@@ -2,7 +2,8 @@
 # scripts/make_report.py. Each claim is a set of checks; each check is a metric computed from
 # the HDF5 result files (the metric kinds are documented in make_report.py, METRICS), a
 # comparison with a threshold, and the threshold's source: the paper's words, quoted from
-# seed/000_839149ccde624480.txt, and what is assumed in reading them ("about 500 ft/s" as a band).
+# the paper (Haas & Chopra, docs/PAPER_RESULTS.md), and what is assumed in reading them ("about
+# 500 ft/s" as a band).
 #
 # Verdicts (the same rule for every claim, make_report.verdict):
 #   no data         a core check cannot be computed (a result file or case missing or failed);
