@@ -539,7 +539,7 @@ class CheckResult:
                 item = "%s: %s" % (case.name, flag)
                 if item not in self.flags:
                     self.flags.append(item)
-        self.other_builds = sorted({"%s (ccflutter %s, %s)" % (c.name, c.software_version, short_commit(c.git_commit))
+        self.other_builds = sorted({(c.name, "ccflutter %s, %s" % (c.software_version, short_commit(c.git_commit)))
                                     for c, _ in used if c.git_commit != c.study.commit
                                     or c.software_version != c.study.version})
 
@@ -887,6 +887,18 @@ def counts_row(results, kind):
     return n
 
 
+def grouped(pairs, most=3):
+    """(case name, build) pairs as 'build: n case(s) (a, b, c and 2 more)' per build."""
+    by_build = {}
+    for name, build in sorted(pairs):
+        by_build.setdefault(build, []).append(name)
+    out = []
+    for build, names in sorted(by_build.items()):
+        shown = ", ".join(names[:most]) + (" and %d more" % (len(names) - most) if len(names) > most else "")
+        out.append("%s: %d case(s) (%s)" % (build, len(names), shown))
+    return out
+
+
 def claim_section(r, plots, report_dir):
     c = r.claim
     lines = ["### %s (%s): %s: **%s**" % (c["id"], c["figure"], c["title"], r.verdict), "",
@@ -913,7 +925,7 @@ def claim_section(r, plots, report_dir):
         effect = ("the verdict does not depend on them" if r.verdict_without_flagged == r.verdict else
                   "without the checks that use them the verdict would be **%s**" % r.verdict_without_flagged)
         lines += ["Flagged data used (%s):" % effect, ""] + ["- " + f for f in dict.fromkeys(flags)] + [""]
-    builds = sorted({b for k in r.checks for b in k.other_builds})
+    builds = grouped({b for k in r.checks for b in k.other_builds})
     if builds:
         lines += ["Computed by another build than their file's (from the cache): " + "; ".join(builds) + ".", ""]
     links = plot_links(plots, report_dir, c.get("studies", []))
@@ -979,11 +991,20 @@ def provenance_section(results):
     failed = ["%s: %s" % (c.name, c.message) for st in results.studies.values() for c in st.cases.values() if not c.ok()]
     if failed:
         lines += ["Failed cases (the checks that need them have no data):", ""] + ["- " + f for f in failed] + [""]
-    other = ["%s: ccflutter %s, commit %s" % (c.name, c.software_version, c.git_commit)
-             for st in results.studies.values() for c in st.cases.values()
-             if c.git_commit != st.commit or c.software_version != st.version]
+    other = {}
+    for name, st in sorted(results.studies.items()):
+        for c in st.cases.values():
+            if c.git_commit != st.commit or c.software_version != st.version:
+                build = "ccflutter %s, commit %s" % (c.software_version, c.git_commit)
+                other.setdefault(build, {}).setdefault(name, 0)
+                other[build][name] += 1
     if other:
-        lines += ["Cases computed by another build than their file's (read from the cache):", ""] + ["- " + o for o in other] + [""]
+        lines += ["Cases computed by another build than their file's (read from the cache; same numerics, "
+                  "since the case key holds the numerics hash):", ""]
+        for build, studies in sorted(other.items()):
+            lines.append("- %s: %d case(s): %s" % (build, sum(studies.values()),
+                                                    ", ".join("%s (%d)" % kv for kv in studies.items())))
+        lines.append("")
     flagged = ["%s: %s" % (c.name, "; ".join(c.flags(c.labels)))
                for st in results.studies.values() for c in st.cases.values() if c.ok() and c.flags(c.labels)]
     lines += ["Cases with flagged tracking or notes (tracking_flagged, notes): %s" % ("none" if not flagged else ""), ""]

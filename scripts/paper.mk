@@ -27,6 +27,6 @@ results/plots/.stamp: $(RESULTS) scripts/plot_study.py
 	@touch $@
 
 results/REPORT.md: $(RESULTS) results/plots/.stamp scripts/make_report.py scripts/claims.yaml
-	@$(PYTHON) scripts/make_report.py --results results --plots results/plots -o $@
+	@$(PYTHON) scripts/make_report.py --results results --plots results/plots -o $@ --json results/REPORT.json
 
 -include $(wildcard $(DEPDIR)/*.d)

@@ -388,8 +388,9 @@ def test_reasons_and_flags(root):
     S = syn.nominal()
     S.case(F09, "sweep=0").git_commit = "f" * 40
     text, js = report_of(S, root, "other_build")
-    expect("fig09_cantilever_sweep/sweep=0: ccflutter 0.1.0, commit " + "f" * 40 in text, "other build named in the file list")
-    expect("Computed by another build than their file's (from the cache): fig09_cantilever_sweep/sweep=0" in text, "other build named at R5")
+    expect("- ccflutter 0.1.0, commit %s: 1 case(s): fig09_cantilever_sweep (1)" % ("f" * 40) in text, "other build named in the file list")
+    expect("Computed by another build than their file's (from the cache): ccflutter 0.1.0, %s: 1 case(s) (fig09_cantilever_sweep/sweep=0)"
+           % ("f" * 12) in text, "other build named at R5")
     # Failed cases and unreadable files are listed; a claim that needs them has no data, saying why.
     S = syn.nominal()
     S.case(F08).fail("eigen solve of the state matrix failed")
