@@ -1,0 +1,278 @@
+// Browser tests of the study explorer pages (scripts/explore.py) in headless Debian Chromium.
+//
+// Environment (set by run_browser_tests.sh):
+//   PAGES     folder of the pages <stem>.html to test (every one is tested)
+//   EXPECTED  JSON written by expected.py from the same HDF5 files (the truth, read with h5py)
+//   SHOTS     folder for a full-page screenshot of every page
+//
+// Per page: it loads with no console error, no page error and no network request; its table has
+// the file's cases; clicking a table row selects the case and draws its damping and frequency
+// curves (the numbers plotted equal the file's point by point, and the canvas has the line's
+// colour where the numbers say) with its crossings, real roots, threshold and root locus, and
+// units on every axis; the filters hide rows; sorting orders them; a click on a trend or map
+// point selects that point's case(s) and draws them.
+import { test, before, after } from "node:test";
+import assert from "node:assert/strict";
+import fs from "node:fs";
+import path from "node:path";
+import { launch, openPage } from "./browser.mjs";
+
+const PAGES = process.env.PAGES;
+const EXPECTED = JSON.parse(fs.readFileSync(process.env.EXPECTED, "utf8"));
+const SHOTS = process.env.SHOTS;
+const pages = fs.readdirSync(PAGES).filter((f) => f.endsWith(".html")).sort();
+assert.ok(pages.length > 0, `no pages in ${PAGES}`);
+
+let browser;
+before(async () => { browser = await launch(); });
+after(async () => { if (browser) await browser.close(); });
+
+const close = (a, b) => (a === null || b === null ? a === b
+  : Math.abs(a - b) <= 1e-6 * Math.max(1, Math.abs(b)));
+
+/** Each plotted point (x, y) of a curve is a point of the file: x an airspeed of the file, y
+ * the file's value there, and null exactly where the root is real (the bands draw those). */
+function assertCurve(line, velocity, values, real, what) {
+  assert.ok(line.x.length > 1, `${what}: no points plotted`);
+  if (line.x.length === velocity.length)
+    line.x.forEach((x, j) => assert.ok(close(x, velocity[j]),
+      `${what}: airspeed ${j} is ${x}, the file has ${velocity[j]}`));
+  let j = 0;
+  line.x.forEach((x, i) => {
+    while (j < velocity.length && !close(x, velocity[j])) j += 1;
+    assert.ok(j < velocity.length, `${what}: plotted airspeed ${x} is not in the file`);
+    const want = real[j] ? null : values[j];
+    assert.ok(close(line.y[i], want), `${what} at V = ${x}: plotted ${line.y[i]}, file ${want}`);
+  });
+}
+
+/** What a chart container holds: per chart its title, axis labels, lines and markers (the
+ * numbers it was given) and, per line, the share of sampled points whose canvas pixel has the
+ * line's colour (a line not drawn, or drawn in the wrong place, shows as a low share). */
+async function plotData(page, id) {
+  return page.evaluate((divId) => {
+    const div = document.getElementById(divId);
+    const list = window.ccflutterExplorer.charts[divId];
+    if (!div || div.hidden || !list || !list.length) return null;
+    const rgb = (hex) => [1, 3, 5].map((k) => parseInt(hex.slice(k, k + 2), 16));
+    function drawn(u, l) {
+      const want = rgb(l.color);
+      const idx = l.x.map((_, j) => j).filter((j) => Number.isFinite(l.x[j]) &&
+        Number.isFinite(l.y[j]));
+      const step = Math.max(1, Math.floor(idx.length / 12));
+      let hits = 0, n = 0;
+      for (let k = 0; k < idx.length; k += step) {
+        const j = idx[k];
+        const px = Math.round(u.valToPos(l.x[j], "x", true));
+        const py = Math.round(u.valToPos(l.y[j], "y", true));
+        const img = u.ctx.getImageData(px - 2, py - 2, 5, 5).data;
+        let hit = false;
+        for (let q = 0; q < img.length; q += 4) {
+          const d = Math.abs(img[q] - want[0]) + Math.abs(img[q + 1] - want[1]) +
+            Math.abs(img[q + 2] - want[2]);
+          if (img[q + 3] > 100 && d < 90) hit = true;
+        }
+        hits += hit ? 1 : 0;
+        n += 1;
+      }
+      return n ? hits / n : 0;
+    }
+    return list.map(({ spec, u }) => ({
+      title: spec.title || "", xLabel: spec.xLabel, yLabel: spec.yLabel,
+      lines: (spec.lines || []).map((l) => ({ x: l.x, y: l.y, meta: l.meta || {},
+        drawn: drawn(u, l) })),
+      markers: (spec.markers || []).map((m) => ({ x: m.x, y: m.y, meta: m.meta || {} })),
+      cells: (spec.cells || []).map((c) => ({ meta: c.meta || {}, x: (c.x0 + c.x1) / 2,
+        y: (c.y0 + c.y1) / 2 })),
+      hlines: spec.hlines || [],
+    }));
+  }, id);
+}
+
+async function visibleRows(page) {
+  return page.$$eval("#outcome-table tbody tr", (rows) =>
+    rows.filter((r) => !r.hidden && getComputedStyle(r).display !== "none")
+      .map((r) => r.dataset.case));
+}
+
+/** The viewport position of a point (x, y) of chart k of a container, scrolled into view (the
+ * mouse clicks only inside the viewport). */
+async function pixelOf(page, divId, k, x, y) {
+  return page.evaluate(([divId, k, x, y]) => {
+    const { u } = window.ccflutterExplorer.charts[divId][k];
+    u.root.scrollIntoView({ block: "center" });
+    const box = u.over.getBoundingClientRect();
+    return { x: box.left + u.valToPos(x, "x"), y: box.top + u.valToPos(y, "y") };
+  }, [divId, k, x, y]);
+}
+
+const selectedIds = (page) => page.evaluate(() => window.ccflutterExplorer.selectedIds());
+
+for (const file of pages) {
+  const stem = file.replace(/\.html$/, "");
+  const truth = EXPECTED[stem];
+  test(`${stem}: explorer page`, async (t) => {
+    assert.ok(truth, `no expected data for ${stem}`);
+    const size = fs.statSync(path.join(PAGES, file)).size;
+    const { context, page, problems, loadMs } = await openPage(browser,
+      path.resolve(PAGES, file));
+    t.diagnostic(`${file}: ${(size / 1e6).toFixed(2)} MB, ready after ${loadMs} ms`);
+    try {
+      await t.test("loads offline without errors", () => {
+        assert.deepEqual(problems.console, [], "console errors");
+        assert.deepEqual(problems.page, [], "page errors");
+        assert.deepEqual(problems.requests, [], "network requests");
+        assert.ok(size <= 5e6, `page is ${size} bytes (> 5 MB)`);
+      });
+
+      await t.test("the table has one row per case and the provenance", async () => {
+        const ids = await page.$$eval("#outcome-table tbody tr",
+          (r) => r.map((x) => x.dataset.case));
+        assert.deepEqual([...ids].sort(), truth.cases.map((c) => c.id).sort());
+        assert.equal(await page.textContent("#study-name"), truth.study);
+        const yaml = await page.textContent("#study-yaml");
+        assert.ok(yaml.includes(`study: ${truth.study}`), "provenance shows the study YAML");
+      });
+
+      const okCases = truth.cases.filter((c) => c.status !== "failed" && c.velocity);
+      const target = okCases[okCases.length - 1];
+      await t.test("selecting a case draws its curves", async () => {
+        await page.click("#select-none");
+        assert.equal(await plotData(page, "plot-damping"), null, "nothing drawn when none selected");
+        await page.click(`#outcome-table tr[data-case="${target.id}"] td:nth-child(2)`);
+        assert.deepEqual(await selectedIds(page), [target.id]);
+        assert.ok(await page.$eval(`#outcome-table tr[data-case="${target.id}"]`,
+          (r) => r.classList.contains("selected") && r.querySelector("input").checked));
+        const v = truth.units === "SI" ? "m/s" : "ft/s";
+        for (const [div, quantity, unit] of [["plot-damping", "damping", "(1)"],
+          ["plot-frequency", "frequency", "(rad/s)"]]) {
+          const panels = await plotData(page, div);
+          assert.ok(panels, `${div} is drawn`);
+          assert.deepEqual(panels.map((p) => p.title), target.labels.map((m) => `mode ${m}`),
+            `${div}: one panel per mode`);
+          for (const [k, p] of panels.entries()) {
+            const mode = target.labels[k];
+            const curves = p.lines.filter((l) => l.meta.kind === "curve");
+            assert.deepEqual(curves.map((c) => [c.meta.case, c.meta.mode]), [[target.id, mode]]);
+            assertCurve(curves[0], target.velocity, target[quantity][mode], target.real[mode],
+              `${div} ${target.id} ${mode}`);
+            // The line is on the canvas where the numbers say (a mode that is a real root at
+            // every airspeed has no line: its roots are the band markers).
+            if (target.real[mode].some((r) => !r))
+              assert.ok(curves[0].drawn >= 0.75, `${div} ${mode}: only ${curves[0].drawn} of ` +
+                "the sampled points are drawn");
+            if (target.real[mode].some((r) => r))
+              assert.ok(p.markers.some((m) => m.meta.kind === "real" && m.x.length),
+                `${div} ${mode}: real roots drawn in the band`);
+            assert.ok(p.xLabel.includes(`(${v})`), `${div} x label '${p.xLabel}'`);
+            assert.ok(p.yLabel.includes(unit), `${div} y label '${p.yLabel}' has ${unit}`);
+            // Crossings marked where the file has them (an onset at the first airspeed is not).
+            const marks = p.markers.filter((m) => m.meta.kind === "crossing").flatMap((m) => m.x);
+            const want = target.crossings.filter((x) => x.mode === mode && !x.at_sweep_start)
+              .map((x) => x.velocity);
+            assert.deepEqual([...marks].sort((a, b) => a - b), [...want].sort((a, b) => a - b),
+              `${div} ${mode} crossing markers`);
+            if (quantity === "damping")
+              assert.ok(p.hlines.some((h) => h.dash === "dash"), "damping threshold drawn");
+          }
+        }
+        const [locus] = await plotData(page, "plot-locus");
+        const loci = locus.lines.filter((l) => l.meta.kind === "locus");
+        assert.deepEqual(loci.map((l) => l.meta.mode), target.labels, "one locus per mode");
+        assert.ok(loci.some((l) => l.drawn >= 0.75), "a locus is drawn");
+        assert.ok(locus.xLabel.includes("(rad/s)") && locus.yLabel.includes("(rad/s)"),
+          "locus axes in rad/s");
+      });
+
+      await t.test("the filters hide rows", async () => {
+        assert.equal((await visibleRows(page)).length, truth.cases.length);
+        const filter = `#outcome-table input[data-filter="case"]`;
+        await page.fill(filter, target.id);
+        const shown = await visibleRows(page);
+        assert.deepEqual(shown.sort(), truth.cases.filter((c) => c.id.toLowerCase()
+          .includes(target.id.toLowerCase())).map((c) => c.id).sort());
+        if (truth.cases.length > 1) assert.ok(shown.length < truth.cases.length, "rows hidden");
+        await page.fill(filter, "!" + target.id);
+        assert.ok(!(await visibleRows(page)).includes(target.id), "negated filter");
+        await page.fill(filter, "");
+        await page.fill("#global-filter", "no-such-case-xyz");
+        assert.deepEqual(await visibleRows(page), [], "global filter hides every row");
+        await page.fill("#global-filter", "");
+        assert.equal((await visibleRows(page)).length, truth.cases.length);
+      });
+
+      await t.test("a header click sorts the rows", async () => {
+        await page.click(`#outcome-table th[data-col="case"]`);
+        const asc = await visibleRows(page);
+        await page.click(`#outcome-table th[data-col="case"]`);
+        const desc = await visibleRows(page);
+        const byName = truth.cases.map((c) => c.id)
+          .sort((a, b) => a.localeCompare(b, undefined, { numeric: true }));
+        assert.deepEqual(asc, byName);
+        assert.deepEqual(desc, [...byName].reverse());
+      });
+
+      if (truth.swept_keys.length >= 1) {
+        await t.test("a trend click selects the point's case", async () => {
+          const [trend] = await plotData(page, "plot-trend");
+          assert.ok(trend, "trend drawn");
+          assert.ok(trend.xLabel && trend.yLabel, "trend axes labelled");
+          const points = trend.markers.filter((m) => m.meta.kind === "trend").flatMap((m) =>
+            m.x.map((x, i) => ({ x, y: m.y[i], id: m.meta.cases[i] }))).filter((p) => p.y !== null);
+          if (!points.length) return; // no case has the outcome: nothing to click
+          const pick = points[points.length - 1];
+          const same = points.filter((p) => p.x === pick.x && p.y === pick.y).map((p) => p.id);
+          await page.click("#select-none");
+          const at = await pixelOf(page, "plot-trend", 0, pick.x, pick.y);
+          await page.mouse.click(at.x, at.y);
+          const sel = await selectedIds(page);
+          assert.equal(sel.length, 1, `one case selected, got ${sel}`);
+          assert.ok(same.includes(sel[0]), `clicked a point of ${same}, selected ${sel}`);
+          const dm = await plotData(page, "plot-damping");
+          assert.ok(dm && dm.some((p) => p.lines.some((l) => l.meta.case === sel[0])),
+            "the clicked case's curves are drawn");
+        });
+      }
+
+      if (truth.swept_keys.length >= 2) {
+        await t.test("a map click selects the matching case", async () => {
+          const [map] = await plotData(page, "plot-map");
+          assert.ok(map, "map drawn");
+          assert.ok(map.xLabel && map.yLabel, "map axes labelled");
+          // The last case's cell (one case per cell), or its point (cases sharing a point).
+          const last = truth.cases[truth.cases.length - 1].id;
+          let spot = map.cells.find((c) => c.meta.case === last);
+          let ids = [last];
+          if (spot) assert.ok(map.cells.length >= 2, "map cells drawn");
+          else {
+            const m = map.markers.find((x) => x.meta.kind === "map");
+            assert.ok(m, "map points drawn");
+            const i = m.meta.cases.findIndex((cs) => cs.includes(last));
+            spot = { x: m.x[i], y: m.y[i] };
+            ids = m.meta.cases[i];
+          }
+          await page.click("#select-none");
+          const at = await pixelOf(page, "plot-map", 0, spot.x, spot.y);
+          await page.mouse.click(at.x, at.y);
+          assert.deepEqual([...(await selectedIds(page))].sort(), [...ids].sort(),
+            "map click selection");
+          const dm = await plotData(page, "plot-damping");
+          for (const id of ids)
+            assert.ok(dm && dm.some((p) => p.lines.some((l) => l.meta.case === id)),
+              `curves of ${id} drawn after the map click`);
+        });
+      }
+
+      // The screenshot: the first (up to) six cases selected, the top of the table in view.
+      await page.evaluate(() => window.ccflutterExplorer.select(
+        window.ccflutterExplorer.data.cases.filter((c) => c.curves.length).slice(0, 6)
+          .map((c) => c.id)));
+      await page.mouse.move(0, 0); // no hover label in the picture
+      await page.evaluate(() => window.scrollTo(0, 0));
+      fs.mkdirSync(SHOTS, { recursive: true });
+      await page.screenshot({ path: path.join(SHOTS, `${stem}.png`), fullPage: true });
+    } finally {
+      await context.close();
+    }
+  });
+}
