@@ -131,6 +131,19 @@ if(CCFLUTTER_TESTS)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/test_plot_study.sh
                    ${CMAKE_CURRENT_SOURCE_DIR}/tests/regression/baselines/reg_fig10_aircraft_sweep_at_cg.h5
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  # The study explorer's pages in headless Chromium (tests/browser/, docs/EXPLORER.md): pages of
+  # the reduced studies run here, and of the paper's results/*.h5 when `make paper` has made them.
+  add_test(NAME "browser: explorer pages of the reduced studies in headless Chromium"
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/browser/run_browser_tests.sh
+                   $<TARGET_FILE:ccflutter> ${CMAKE_CURRENT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/browser-tests)
+  add_test(NAME "browser: explorer pages of the paper results (after make paper)"
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/browser/run_browser_tests.sh
+                   $<TARGET_FILE:ccflutter> ${CMAKE_CURRENT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/browser-tests-paper --paper)
+  set_tests_properties("browser: explorer pages of the reduced studies in headless Chromium"
+                       "browser: explorer pages of the paper results (after make paper)"
+                       PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 endif()
 
 # The MPI build's test (make test-mpi): mpirun -np 2 and 3 equal the threaded output.

@@ -1,5 +1,6 @@
-# make paper: every study in studies/ -> results/<study>.h5, plots in results/plots/, and
-# results/REPORT.md generated from the HDF5 files alone. Incremental: a study reruns only when
+# make paper: every study in studies/ -> results/<study>.h5, plots in results/plots/,
+# results/REPORT.md generated from the HDF5 files alone, an explorer page results/<study>.html per
+# study (scripts/explore.py) and results/index.html linking the pages and the report. Incremental: a study reruns only when
 # its YAML, a base it reads, a table it references or the executable changed (depfiles written by
 # `ccflutter run --depfile`); inside a run the case cache recomputes only changed cases.
 # Called by the top-level Makefile with CCFLUTTER and PYTHON set.
@@ -7,11 +8,13 @@ CCFLUTTER ?= build/ccflutter
 PYTHON ?= /usr/bin/python3
 STUDIES := $(wildcard studies/*.yaml)
 RESULTS := $(patsubst studies/%.yaml,results/%.h5,$(STUDIES))
+PAGES := $(patsubst studies/%.yaml,results/%.html,$(STUDIES))
+EXPLORER := scripts/explore.py $(wildcard scripts/explore/*) package-lock.json
 DEPDIR := results/.deps
 
 .PHONY: all
-all: results/REPORT.md
-	@echo "make paper: $(words $(RESULTS)) result files, plots in results/plots/, report in results/REPORT.md"
+all: results/REPORT.md results/index.html
+	@echo "make paper: $(words $(RESULTS)) result files, plots in results/plots/, report in results/REPORT.md, explorer in results/index.html"
 
 # Exit code 1 means some cases failed: the file is written with them marked, and the report
 # shows them; anything else (invalid input, I/O) stops make.
@@ -28,5 +31,11 @@ results/plots/.stamp: $(RESULTS) scripts/plot_study.py
 
 results/REPORT.md: $(RESULTS) results/plots/.stamp scripts/make_report.py
 	@$(PYTHON) scripts/make_report.py --results results --plots results/plots -o $@
+
+results/%.html: results/%.h5 $(EXPLORER)
+	@$(PYTHON) scripts/explore.py $< -o $@ > /dev/null
+
+results/index.html: $(PAGES)
+	@$(PYTHON) scripts/explore.py --index $@ --report REPORT.md $(RESULTS) > /dev/null
 
 -include $(wildcard $(DEPDIR)/*.d)

@@ -561,7 +561,7 @@
         if (col.unit !== undefined) th.append(el("span", { class: "unit", text: col.unit ?
           `[${col.unit}]` : "" }));
         nRow.append(th);
-        const input = el("input", { type: "search", "data-filter": col.id,
+        const input = el("input", { type: "search", "data-filter": col.id, size: 4,
           value: state.filters[col.id] || "", "aria-label": `filter ${col.label}` });
         input.addEventListener("input", () => {
           state.filters[col.id] = input.value;
