@@ -450,8 +450,15 @@ def read_result(path):
 
 
 def script_safe(source):
-    """Text that cannot end the <script> element it is inlined in."""
+    """JavaScript that cannot end the <script> element it is inlined in (inside a string or a
+    regular expression, \\/ is / and \\! is !)."""
     return source.replace("</script", "<\\/script").replace("<!--", "<\\!--")
+
+
+def json_safe(payload):
+    """JSON that cannot end its <script> element: every < is written \\u003c (only strings
+    hold one, and JSON.parse reads it back as <)."""
+    return payload.replace("<", "\\u003c")
 
 
 def read_asset(path, hint):
@@ -471,7 +478,7 @@ def render_page(data, uplot_dir):
     payload = json.dumps(data, separators=(",", ":"), allow_nan=False, ensure_ascii=False)
     parts = {"{{TITLE}}": html.escape(f"{data['study']['name']}: ccflutter explorer"),
              "{{CSS}}": css, "{{UPLOT_CSS}}": uplot_css, "{{UPLOT}}": script_safe(uplot),
-             "{{DATA}}": script_safe(payload), "{{APP}}": script_safe(app)}
+             "{{DATA}}": json_safe(payload), "{{APP}}": script_safe(app)}
     # One pass, so that a placeholder inside the inlined text is never replaced again.
     return re.sub("|".join(re.escape(k) for k in parts), lambda m: parts[m.group(0)], template)
 
