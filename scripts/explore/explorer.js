@@ -31,7 +31,8 @@
 
   const state = {
     selected: new Set(), mode: null, sort: { col: null, dir: 1 }, filters: {}, global: "",
-    focus: null, outcome: null, trendX: 0, mapX: 0, mapY: 1, shape: 0, sensCase: null,
+    focus: null, outcome: null, trendX: 0, trendGroup: "auto", mapX: 0, mapY: 1, shape: 0,
+    sensCase: null,
   };
 
   // ------------------------------------------------------------------------------------------
@@ -214,7 +215,8 @@
     ctx.textBaseline = "middle";
     ctx.font = `${11 * r0}px ${FONT_FAMILY}`;
     for (const c of spec.cells || []) {
-      if (!c.text) continue;
+      const w = Math.abs(u.valToPos(c.x1, "x", true) - u.valToPos(c.x0, "x", true));
+      if (!c.text || ctx.measureText(c.text).width + 6 * r0 > w) continue; // no room
       ctx.fillStyle = c.textColor || "#000";
       ctx.fillText(c.text, u.valToPos((c.x0 + c.x1) / 2, "x", true),
         u.valToPos((c.y0 + c.y1) / 2, "y", true));
@@ -246,6 +248,17 @@
     return null;
   }
 
+  /** Tick labels with as many decimals as the tick step needs (uPlot's default keeps three,
+   * which shows 0.289 at every tick of a range of 1e-4). */
+  function tickText(u, splits, axisIdx, space, incr) {
+    if (!isNum(incr) || incr <= 0) return splits.map((v) => String(v));
+    const big = Math.max(...splits.map((v) => Math.abs(v)));
+    if (big >= 1e6) return splits.map((v) => (v === 0 ? "0" : v.toExponential(2)));
+    let d = Math.max(0, -Math.floor(Math.log10(incr)));
+    if (Math.abs(incr * 10 ** d - Math.round(incr * 10 ** d)) > 1e-6) d += 1;
+    return splits.map((v) => (Math.abs(v) < incr * 1e-6 ? 0 : v).toFixed(Math.min(d, 12)));
+  }
+
   function axisOptions(scale, label, ax) {
     const a = { scale, label, stroke: "#333", font: `11px ${FONT_FAMILY}`,
       labelFont: `12px ${FONT_FAMILY}`, labelSize: 16, gap: 3,
@@ -257,7 +270,7 @@
     } else if (ax && ax.ticks) { // ticks at the swept values, labelled as the study wrote them
       a.splits = () => ax.ticks;
       a.values = () => ax.tickText;
-    }
+    } else a.values = tickText;
     if (ax && ax.noGrid) a.grid = { show: false };
     if (scale === "y")
       a.size = (u, values) => 24 + 6.4 * Math.max(3, ...(values || []).map((v) => String(v).length));
@@ -629,8 +642,15 @@
     for (const p of positions) state.selected.add(p);
     if (positions.length) state.focus = positions[0];
     onSelectionChanged();
+    // Bring the row into the table's own scroll area (not the page: the user stays at the plot).
     const row = document.querySelector(`#outcome-table tr[data-pos="${positions[0]}"]`);
-    if (row && row.scrollIntoView) row.scrollIntoView({ block: "nearest" });
+    const wrap = row && row.closest(".table-wrap");
+    if (wrap) {
+      const head = row.closest("table").tHead.offsetHeight;
+      if (row.offsetTop < wrap.scrollTop + head) wrap.scrollTop = row.offsetTop - head;
+      else if (row.offsetTop + row.offsetHeight > wrap.scrollTop + wrap.clientHeight)
+        wrap.scrollTop = row.offsetTop + row.offsetHeight - wrap.clientHeight;
+    }
   }
 
   function onSelectionChanged() {
@@ -860,16 +880,69 @@
     : fmt(o.value(c), o.kind)}${o.unit && o.unit !== "1" ? ` ${o.unit}` : ""}` +
     (o.atStart && o.atStart(c) ? " (at the first airspeed)" : "");
 
-  function renderTrend() {
-    const s = data.swept[state.trendX];
-    const o = outcomeOf(state.outcome);
-    const others = data.swept.filter((x) => x !== s);
+  const nDistinct = (s) => distinctValues(s).length;
+
+  /** Cases grouped into the lines of a trend against parameter x: by the values of `by` (a list
+   * of parameters). */
+  function groupBy(by) {
     const groups = new Map();
     cases.forEach((c, p) => {
-      const key = others.map((x) => `${x.key}=${prettyParam(c.param_text[x.key])}`).join(", ");
+      const key = by.map((x) => `${x.key}=${prettyParam(c.param_text[x.key])}`).join(", ");
       if (!groups.has(key)) groups.set(key, []);
       groups.get(key).push(p);
     });
+    return groups;
+  }
+
+  /** The parameters whose values make the lines of a trend against s. `auto`: all the others
+   * when that puts two or more cases on some line; else (parameters swept together, as in a
+   * zip) the other parameter with the fewest values that does; else one line. */
+  function trendGrouping(s) {
+    const others = data.swept.filter((x) => x !== s);
+    const g = state.trendGroup;
+    if (g === "none") return [];
+    if (g === "all") return others;
+    if (g !== "auto") return [data.swept[Number(g)]].filter((x) => x && x !== s);
+    const shares = (by) => [...groupBy(by).values()].some((ps) => ps.length > 1);
+    if (shares(others)) return others;
+    const single = others.filter((x) => nDistinct(x) > 1 && shares([x]))
+      .sort((a, b) => nDistinct(a) - nDistinct(b));
+    return single.length ? [single[0]] : [];
+  }
+
+  /** Default trend parameter: the numeric one with the most values. */
+  function defaultTrendX() {
+    let best = 0;
+    data.swept.forEach((s, i) => {
+      const b = data.swept[best];
+      if ((s.numeric && !b.numeric) || (s.numeric === b.numeric && nDistinct(s) > nDistinct(b)))
+        best = i;
+    });
+    return best;
+  }
+
+  /** Default map axes: the pair whose cases fill the most of their grid (filled cells times
+   * the fill ratio), the parameter with more values along x. */
+  function defaultMapPair() {
+    let best = [0, 1], score = -1;
+    for (let i = 0; i < data.swept.length; i++)
+      for (let j = i + 1; j < data.swept.length; j++) {
+        const [a, b] = [data.swept[i], data.swept[j]];
+        const cells = new Set(cases.map((c) => `${c.param_text[a.key]}|${c.param_text[b.key]}`));
+        const sc = cells.size * cells.size / (nDistinct(a) * nDistinct(b));
+        if (sc > score + 1e-9) {
+          score = sc;
+          best = nDistinct(a) >= nDistinct(b) ? [i, j] : [j, i];
+        }
+      }
+    return best;
+  }
+
+  function renderTrend() {
+    const s = data.swept[state.trendX];
+    const o = outcomeOf(state.outcome);
+    const others = trendGrouping(s);
+    const groups = groupBy(others);
     let nMissing = 0;
     renderInto("plot-trend", (host, add) => {
       const spec = { title: `${o.label} against ${s.key}`, height: 300,
@@ -930,6 +1003,9 @@
       cells.get(key).push(p);
     });
     const shared = [...cells.values()].filter((ps) => ps.length > 1).length;
+    // Filled cells when each point holds one case and they fill half the grid or more; else
+    // squares at the points (a sparse grid of cells would be mostly empty slivers).
+    const filled = !shared && cells.size >= 0.5 * nDistinct(sx) * nDistinct(sy);
     const vals = cases.map((c) => o.value(c)).filter(isNum);
     const lo = vals.length ? Math.min(...vals) : 0, hi = vals.length ? Math.max(...vals) : 1;
     const tint = (v) => viridis(hi > lo ? (v - lo) / (hi - lo) : 0.5);
@@ -947,7 +1023,7 @@
       };
       if (ex) spec.x.range = [ex[0], ex[ex.length - 1]];
       if (ey) spec.y.range = [ey[0], ey[ey.length - 1]];
-      if (!shared) {
+      if (filled) {
         // One case per (x, y): a filled map, each cell labelled with its value.
         cases.forEach((c, p) => {
           const [x0, x1] = span(sx, ex, c), [y0, y1] = span(sy, ey, c);
@@ -960,7 +1036,8 @@
             meta: { case: c.id } });
         });
       } else {
-        // Several cases share a point (the other swept parameters differ): coloured squares.
+        // Coloured squares at the points; where several cases share one (the other swept
+        // parameters differ) it holds them all.
         const pts = [...cells.values()];
         spec.markers.push({ x: pts.map((ps) => axisPos(sx, cases[ps[0]])),
           y: pts.map((ps) => axisPos(sy, cases[ps[0]])), symbol: "square", size: 8,
@@ -972,7 +1049,7 @@
       }
       const sel = selectedPositions();
       spec.markers.push({ x: sel.map((p) => axisPos(sx, cases[p])),
-        y: sel.map((p) => axisPos(sy, cases[p])), size: shared ? 11 : 14, stroke: "#d00",
+        y: sel.map((p) => axisPos(sy, cases[p])), size: filled ? 14 : 11, stroke: "#d00",
         lineWidth: 2.2, meta: { kind: "selected" } });
       const row = el("div", { class: "map-row" });
       host.append(row);
@@ -1183,11 +1260,19 @@
     if (data.swept.length) {
       $("design-section").hidden = false;
       const keys = data.swept.map((s, i) => [i, s.key]);
+      state.trendX = defaultTrendX();
       optionList($("trend-x"), keys, state.trendX);
       $("trend-x").addEventListener("change", (e) => {
         state.trendX = Number(e.target.value);
         renderTrend();
       });
+      optionList($("trend-group"), [["auto", "auto"], ["all", "all other parameters"],
+        ...keys, ["none", "none (one line)"]], state.trendGroup);
+      $("trend-group").addEventListener("change", (e) => {
+        state.trendGroup = e.target.value;
+        renderTrend();
+      });
+      [state.mapX, state.mapY] = defaultMapPair();
       if (data.swept.length >= 2) {
         $("map-panel").hidden = false;
         optionList($("map-x"), keys, state.mapX);
