@@ -265,7 +265,8 @@
       grid: { stroke: "#e6e6e6", width: 1 }, ticks: { stroke: "#bbb", width: 1, size: 4 } };
     if (ax && ax.categories) {
       a.splits = () => ax.categories.map((_, i) => i);
-      a.values = (u, splits) => splits.map((i) => short(String(ax.categories[i] ?? "")));
+      a.values = (u, splits) => splits.map((i) => short(String(ax.categories[i] ?? ""),
+        ax.maxLabel || 26));
       a.grid = { show: false };
     } else if (ax && ax.ticks) { // ticks at the swept values, labelled as the study wrote them
       a.splits = () => ax.ticks;
@@ -1129,7 +1130,7 @@
       add(host, { title: `Normalised sensitivities of ${c.id}`, height: 90 + 24 * rows.length,
         xLabel: "\u03B8/y \u2202y/\u2202\u03B8 (1)", yLabel: "",
         x: { range: paddedLimits(xs, [0], [-1, 1], 0.08) },
-        y: { categories: rows.map(label), range: [-0.5, rows.length - 0.5] },
+        y: { categories: rows.map(label), range: [-0.5, rows.length - 0.5], maxLabel: 48 },
         vlines: [{ x: 0, color: "#000" }], lines: [], markers: [],
         cells: rows.map((r, i) => ({ x0: Math.min(0, r.normalised), x1: Math.max(0, r.normalised),
           y0: i - 0.35, y1: i + 0.35, color: r.normalised < 0 ? "#d62728" : "#1f77b4",

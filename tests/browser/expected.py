@@ -45,6 +45,13 @@ def case_truth(g):
         c["damping"][m] = floats(g["damping"][:, j])
         c["frequency"][m] = floats(g["frequency"][:, j])
         c["real"][m] = [bool(x) for x in (eig[:, j].imag == 0.0)]
+    if "sensitivities" in g:
+        c["sensitivities"] = [{"parameter": text(r["parameter"]), "normalised": float(r["normalised"])}
+                              for r in g["sensitivities"][()]]
+    if "crossing_modes" in g:
+        c["mode_shapes"] = [{"station": floats(s["station"][()]),
+                             "bending_amplitude": floats(s["bending_amplitude"][()])}
+                            for s in g["crossing_modes"].values()]
     c["crossings"] = [{"mode": text(r["mode"]), "kind": text(r["kind"]),
                        "velocity": float(r["velocity"]),
                        "at_sweep_start": bool(r["at_sweep_start"])}

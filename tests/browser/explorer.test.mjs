@@ -263,6 +263,38 @@ for (const file of pages) {
         });
       }
 
+      await t.test("mode shapes and sensitivities only where the file holds them", async () => {
+        const withSens = truth.cases.filter((c) => c.sensitivities);
+        const withShape = truth.cases.filter((c) => c.mode_shapes);
+        assert.equal(await page.isVisible("#sensitivity-panel"), withSens.length > 0);
+        assert.equal(await page.isVisible("#mode-shape-panel"), withShape.length > 0);
+        if (withSens.length) {
+          await page.selectOption("#sens-case", { label: withSens[0].id });
+          const [tornado] = await plotData(page, "plot-tornado");
+          const want = withSens[0].sensitivities.map((r) => r.normalised)
+            .sort((a, b) => Math.abs(a) - Math.abs(b));
+          const bars = tornado.cells.length;
+          assert.equal(bars, want.length, "one bar per sensitivity");
+          const got = await page.evaluate(() => window.ccflutterExplorer.charts["plot-tornado"][0]
+            .spec.cells.map((c) => (c.x0 < 0 ? c.x0 : c.x1)));
+          assert.deepEqual(got, want, "bar lengths are the normalised sensitivities");
+          assert.ok(tornado.xLabel.includes("(1)"), "tornado axis unit");
+        }
+        if (withShape.length) {
+          await page.click(`#outcome-table tr[data-case="${withShape[0].id}"] td:nth-child(2)`);
+          const charts = await plotData(page, "plot-shape");
+          assert.ok(charts && charts.length === 2, "amplitude and phase charts");
+          const bending = charts[0].lines.find((l) => l.meta.what === "bending_amplitude");
+          const file = withShape[0].mode_shapes[0];
+          assert.equal(bending.x.length, file.station.length);
+          bending.x.forEach((x, j) => assert.ok(close(x, file.station[j]) &&
+            close(bending.y[j], file.bending_amplitude[j]), `mode shape point ${j}`));
+          assert.ok(bending.drawn >= 0.75, "bending amplitude drawn");
+          assert.ok(charts.every((c) => c.xLabel.includes("(ft)") || c.xLabel.includes("(m)")),
+            "span station with its unit");
+        }
+      });
+
       // The screenshot: the first (up to) six cases selected, the top of the table in view.
       await page.evaluate(() => window.ccflutterExplorer.select(
         window.ccflutterExplorer.data.cases.filter((c) => c.curves.length).slice(0, 6)

@@ -56,6 +56,12 @@ else
     fi
     results+=("$out")
   done
+  # The hooks (mode shapes, sensitivities) on a fixture: the datasets no result file holds yet.
+  "$python" "$src/tests/browser/make_hook_fixture.py" "${results[0]}" "$work/results/hooks_fixture.h5" || {
+    echo "FAIL: tests/browser/make_hook_fixture.py" >&2
+    exit 1
+  }
+  results+=("$work/results/hooks_fixture.h5")
 fi
 
 "$python" "$src/scripts/explore.py" "${results[@]}" -d "$work/pages" || {
