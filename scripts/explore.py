@@ -350,21 +350,21 @@ def read_case(group, row, swept):
     flagged = (np.asarray(group["tracking_flagged"][()]) != 0
                if "tracking_flagged" in group and group["tracking_flagged"].shape == (n_v, n_m)
                else np.zeros((n_v, n_m), dtype=bool))
-    confidence = (np.asarray(group["tracking_confidence"][()], dtype=float)
-                  if "tracking_confidence" in group
-                  and group["tracking_confidence"].shape == (n_v, n_m) else None)
     real = eig.imag == 0.0
     case["n_velocity"] = n_v
+    # Once per case; each curve holds its values at these airspeeds (or at `index`).
+    case["velocity"] = numbers(velocity)
+    case["mach"] = numbers(mach, 5)
     for j, label in enumerate(labels):
         keep = decimate_indices(n_v, [damping[:, j], frequency[:, j]], [real[:, j]])
-        curve = {"mode": label, "velocity": numbers(velocity[keep]),
-                 "mach": numbers(mach[keep], 5),
+        curve = {"mode": label,
                  "damping": numbers(damping[keep, j]), "frequency": numbers(frequency[keep, j]),
-                 "re": numbers(eig.real[keep, j]), "im": numbers(eig.imag[keep, j]),
-                 "real": bits(real[keep, j]), "flagged": bits(flagged[keep, j]),
-                 "decimated": bool(keep.size < n_v)}
-        if confidence is not None:
-            curve["confidence"] = numbers(confidence[keep, j], 3)
+                 "re": numbers(eig.real[keep, j]),
+                 "real": bits(real[keep, j]), "flagged": bits(flagged[keep, j])}
+        if keep.size < n_v:  # decimated: the airspeeds kept, as indices into the case's
+            curve["index"] = keep.tolist()
+        if not np.array_equal(eig.imag[keep, j], frequency[keep, j]):
+            curve["im"] = numbers(eig.imag[keep, j])  # else Im p is the frequency
         case["curves"].append(curve)
     return case
 

@@ -16,6 +16,14 @@
 
   const data = JSON.parse(document.getElementById("study-data").textContent);
   const cases = data.cases; // a case's position in this array is its handle everywhere
+  // The file stores the airspeeds once per case, and Im p only where it is not the frequency.
+  for (const c of cases)
+    for (const cv of c.curves) {
+      cv.decimated = Array.isArray(cv.index);
+      cv.velocity = cv.decimated ? cv.index.map((i) => c.velocity[i]) : c.velocity;
+      cv.mach = cv.decimated ? cv.index.map((i) => c.mach[i]) : c.mach;
+      if (!cv.im) cv.im = cv.frequency;
+    }
   const U = data.units;
   const PALETTE = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
     "#7f7f7f", "#bcbd22", "#17becf"];
@@ -712,8 +720,8 @@
       const color = caseColor(p), meta = { case: c.id, mode, quantity };
       const v = cv.velocity;
       const yLine = ys[i].map((y, j) => (isReal[i][j] ? null : y));
-      const hoverAt = (j) => `${c.id} ${mode}: V = ${fmt(v[j], "speed")} ${U.velocity}, ` +
-        `${q} = ${qf(yLine[j])}`;
+      const hoverAt = (j) => `${c.id} ${mode}: V = ${fmt(v[j], "speed")} ${U.velocity} ` +
+        `(M ${fmt(cv.mach[j], "mach")}), ${q} = ${qf(yLine[j])}`;
       spec.lines.push({ x: v, y: yLine, color, dash: caseDash(p), meta: { ...meta, kind: "curve" },
         hover: hoverAt });
       // An oscillatory point between real roots would be invisible as a line.
