@@ -169,6 +169,20 @@ class Inputs(unittest.TestCase):
         self.assertNotRegex(text, r"<(script|link|img)[^>]+(src|href)=")
         self.assertLess(page.stat().st_size, 5e6)
 
+    def test_failed_case_has_a_row_and_no_curves(self):
+        broken = self.tmp / "failed.h5"
+        shutil.copy(BASELINE, broken)
+        with h5py.File(broken, "r+") as f:
+            g = f["cases"]["blown_sweep=45"]
+            g.attrs["status"] = "failed"
+            g.attrs["message"] = "eigen solver did not converge"
+        data = explore.read_result(broken)
+        failed = [c for c in data["cases"] if c["status"] == "failed"]
+        self.assertEqual([c["id"] for c in failed], ["blown_sweep=45"])
+        self.assertEqual(failed[0]["curves"], [])
+        self.assertEqual(failed[0]["message"], "eigen solver did not converge")
+        self.assertEqual(len(data["cases"]), 4)
+
     def test_index_links_pages_and_report(self):
         index = self.tmp / "index.html"
         rc, _, err = run(["--index", str(index), "--report", "REPORT.md", str(BASELINE)])
