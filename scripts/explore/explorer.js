@@ -579,7 +579,7 @@
           onclick: () => {
             state.sort = { col: col.id, dir: state.sort.col === col.id ? -state.sort.dir : 1 };
             renderTable();
-          } }, col.label);
+          } }, col.label.replace(/\./g, ".\u200b")); // key paths may wrap after a dot
         if (col.unit !== undefined) th.append(el("span", { class: "unit", text: col.unit ?
           `[${col.unit}]` : "" }));
         nRow.append(th);
