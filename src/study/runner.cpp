@@ -305,7 +305,8 @@ std::vector<PlannedCase> plan_study(const LoadedStudy& study, const RunOptions& 
   for (const auto& c : study.study.cases) {
     const bool ours = c.index % options.shard_count == options.shard_index;
     if (!ours && !study_key) continue;
-    std::string key = case_key(c.tree, cache);
+    std::string key = options.numerics.empty() ? case_key(c.tree, cache)
+                                               : case_key(c.tree, cache, options.numerics);
     all_keys += fmt::format("{}\t{}\t{}\n", c.index, c.id, key);
     if (!ours) continue;
     PlannedCase p{c.index, c.id, std::move(key), CaseSource::New, true};
@@ -388,6 +389,8 @@ RunReport run_study_with(const LoadedStudy& study, const std::vector<PlannedCase
         throw io::ResultFileError(fmt::format("{}: holds the case of key {}",
                                               cache_entry_path(options.cache_dir, p.key), entry.key));
       results[i] = make_result_case(study.study.cases[p.index], p.key, std::move(entry.result));
+      results[i]->software_version = entry.software_version;  // a cached case keeps the
+      results[i]->git_commit = entry.git_commit;              // provenance of its computation
       ++report.cached;
     } catch (const std::exception& e) {
       observer.warning(fmt::format("cache entry of case {} ({}) is unreadable, recomputing: {}",

@@ -35,6 +35,9 @@ struct RunOptions {
   /// study_key of the whole study (plan_study), recorded in the result file: merge refuses
   /// shards whose resolved cases differ ("" = not recorded).
   std::string study_key;
+  /// Numerics hash the case keys are computed with; "" = this build's (ccflutter::numerics_hash()).
+  /// Another value plans as a build with other numerics sources would (tests of the key).
+  std::string numerics;
 };
 
 /// The files a study reads (the study, its bases, airfoil tables): no output may be one of them.
