@@ -31,7 +31,7 @@ namespace {
 // Seconds from the signal to the exit, at most: a case, a second of grace and the writing of
 // the completed cases, on a loaded machine (ctest -j, sanitizers). A 2000-case result file
 // takes about 2 CPU-seconds to write, hence the larger bound for the big studies.
-constexpr double kPatience = 6.0;
+constexpr double kPatience = 10.0;
 constexpr double kPatienceLarge = 30.0;
 
 /// Signal `child` once `ready()` holds (or after `fallback` seconds); the exit within
