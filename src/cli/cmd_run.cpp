@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "ccflutter/study/adaptive.hpp"
 #include "ccflutter/study/mpi_runner.hpp"
 #include "ccflutter/study/runner.hpp"
 
@@ -185,7 +186,9 @@ int run(const RunArgs& a, const std::string& command_line) {
   o.output = a.output.empty() ? "results/" + loaded.study.name + ".h5" : a.output;
   o.command_line = command_line;
   if (!a.shard.empty()) parse_shard(a.shard, o);
-  const auto plan = study::plan_study(loaded, o, cache);
+  // search: and refine: studies plan round by round (study/adaptive.hpp): the dry run shows round 1
+  const bool adaptive = loaded.study.adaptive != nullptr;
+  const auto plan = adaptive ? study::plan_adaptive(loaded, o, cache) : study::plan_study(loaded, o, cache);
 
   if (a.dry_run) {
     int to_run = 0;
@@ -195,6 +198,7 @@ int run(const RunArgs& a, const std::string& command_line) {
     }
     std::cout << fmt::format("{} cases: {} to run, {} cached\n", plan.size(), to_run,
                              plan.size() - to_run);
+    if (adaptive) std::cout << "(the first round of a search/refine study: later rounds follow from its outcomes)\n";
     return kOk;
   }
   if (!a.depfile.empty()) write_depfile(a.depfile, o.output, loaded);
@@ -207,8 +211,11 @@ int run(const RunArgs& a, const std::string& command_line) {
     progress.finished(p, r, s);
   };
   observer.warning = [&](const std::string& w) { progress.warning(w); };
-  const auto report = coordinator ? coordinator->run(loaded, plan, o, g_stop, observer)
-                                  : study::run_study(loaded, plan, o, g_stop, observer);
+  if (adaptive && coordinator && !a.quiet)
+    std::cerr << "warning: a search/refine study runs its rounds with threads on rank 0\n";
+  const auto report = adaptive      ? study::run_adaptive(loaded, o, cache, g_stop, observer)
+                      : coordinator ? coordinator->run(loaded, plan, o, g_stop, observer)
+                                    : study::run_study(loaded, plan, o, g_stop, observer);
   progress.end();
   if (!a.quiet)
     std::cerr << fmt::format("{} cases: {} computed, {} cached, {} failed{} -> {}\n", report.cases,

@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "ccflutter/io/summary.hpp"
+#include "ccflutter/study/conditions.hpp"
 #include "commands.hpp"
 
 namespace ccflutter::cli {
@@ -30,6 +31,7 @@ Command add_summary(CLI::App& app) {
               std::cerr << "ccflutter summary: " << e.what() << '\n';
               return kInvalidInput;
             }
+            study::fill_missing_conditions(result);  // EAS of files written before conditions
             if (*json)
               std::cout << io::summary_json(result).dump(2) << '\n';
             else

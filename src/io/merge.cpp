@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "ccflutter/io/outcome_table.hpp"
+
 namespace ccflutter::io {
 
 namespace {
@@ -72,7 +74,13 @@ ResultFile merge_shards(std::vector<ResultFile> shards, const std::vector<std::s
                    [](const ResultCase& a, const ResultCase& b) { return a.index < b.index; });
   const int n =
       out.study_cases > 0 ? out.study_cases : (out.cases.empty() ? 0 : out.cases.back().index + 1);
-  for (int i = 0; i < n && out.complete; ++i) out.complete = index_from.count(i) > 0;
+  std::vector<std::vector<OutcomeTable>> design;
+  for (const auto& s : shards) design.push_back(s.design_tables);
+  out.design_tables = merge_design_tables(design);
+  if (!out.design_tables.empty())  // search/refine: case indices are sparse (study/adaptive.hpp)
+    out.complete = out.complete && design_tables_complete(out.design_tables);
+  else
+    for (int i = 0; i < n && out.complete; ++i) out.complete = index_from.count(i) > 0;
   return out;
 }
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
@@ -19,6 +20,8 @@
 #include "ccflutter/core/version.hpp"
 #include "ccflutter/io/checksum.hpp"
 #include "ccflutter/io/hdf5.hpp"
+#include "ccflutter/io/outcome_table.hpp"
+#include "outcome_h5.hpp"
 
 namespace ccflutter::io {
 
@@ -29,7 +32,7 @@ using h5::Dataset;
 using h5::Group;
 using stability::CaseResult;
 
-const char* const kStudyColumns[] = {"case_id", "case_key", "status"};
+const char* const kStudyColumns[] = {"case_id", "case_key", "status", "outcomes"};
 
 // ------------------------------------------------------------------ names and validation
 
@@ -75,7 +78,7 @@ void check_swept_keys(const std::vector<std::string>& keys) {
         !seen.insert(k).second)
       throw Error(
           fmt::format("swept key '{}' cannot name a dataset in /study (empty, repeated, "
-                      "contains '/', or one of case_id, case_key, status)",
+                      "contains '/', or one of case_id, case_key, status, outcomes)",
                       k));
   }
 }
@@ -225,9 +228,27 @@ void write_modes_and_tables(const Group& g, const CaseResult& r) {
   set_units(g.write_strings("notes", r.notes), "");
 }
 
+// Written only when known (result files; cache entries leave them to the study).
+void write_conditions(const Group& g, const CaseConditions& k) {
+  const std::pair<const char*, double> values[] = {{"density", k.density},
+                                                   {"speed_of_sound", k.speed_of_sound},
+                                                   {"structural_damping", k.structural_damping}};
+  for (const auto& [name, x] : values)
+    if (std::isfinite(x)) g.write_attribute(name, x);
+}
+
+void read_conditions(const Group& g, CaseConditions& k) {
+  const std::pair<const char*, double*> values[] = {{"density", &k.density},
+                                                    {"speed_of_sound", &k.speed_of_sound},
+                                                    {"structural_damping", &k.structural_damping}};
+  for (const auto& [name, x] : values)
+    if (g.has_attribute(name)) *x = g.read_double_attribute(name);
+}
+
 void write_case_group(const Group& cases, const ResultCase& c) {
   Group g = cases.create_group(group_name(c.id));
   write_case_attributes(g, c);
+  write_conditions(g, c.conditions);
   set_units(g.write_string("config_yaml", c.resolved_yaml), "");
   write_curves(g, c);
   write_modes_and_tables(g, c.result);
@@ -300,6 +321,7 @@ void read_case_attributes(const Group& g, ResultCase& c) {
 ResultCase read_case_group(const Group& g) {
   ResultCase c;
   read_case_attributes(g, c);
+  read_conditions(g, c.conditions);
   CaseResult& r = c.result;
   c.resolved_yaml = g.open_dataset("config_yaml").read_string();
   r.velocity = read_vector(g, "velocity");
@@ -358,6 +380,9 @@ void write_study(const h5::File& f, const ResultFile& rf,
     for (const auto* c : cases) texts.push_back(parameter_text(*c, rf.swept_keys[k]));
     write_parameter(study, rf.swept_keys[k], texts);
   }
+  auto tables = outcome_tables(rf);  // docs/OUTCOMES.md: computed from the cases, never stored apart
+  tables.insert(tables.end(), rf.design_tables.begin(), rf.design_tables.end());
+  write_outcome_group(study, tables);
 }
 
 std::vector<std::string> read_parameter(const Group& study, const std::string& key, std::size_t n) {
@@ -436,6 +461,9 @@ void read_cases(const h5::File& f, ResultFile& rf) {
   }
   rf.study_cases =
       f.has_attribute("study_cases") ? static_cast<int>(f.read_int_attribute("study_cases")) : 0;
+  if (study.contains("outcomes"))
+    for (auto& t : read_outcome_group(study.open_group("outcomes")))
+      if (!is_computed_table(t.name)) rf.design_tables.push_back(std::move(t));
 }
 
 // ------------------------------------------------------------------ atomic files

@@ -1,6 +1,10 @@
 #include "ccflutter/io/summary.hpp"
 
+#include <cmath>
+
 #include <fmt/format.h>
+
+#include "ccflutter/io/outcome_table.hpp"
 
 namespace ccflutter::io {
 
@@ -20,12 +24,20 @@ json parameters_json(const ResultCase& c) {
   return p;
 }
 
-json crossings_json(const stability::CaseResult& r) {
+// Equivalent airspeed of a true airspeed of case c (null when its density is unknown).
+json eas_json(const ResultCase& c, double tas) {
+  const double eas = equivalent_airspeed(tas, c.conditions.density, c.result.units);
+  return std::isnan(eas) ? json() : json(eas);
+}
+
+json crossings_json(const ResultCase& c) {
+  const auto& r = c.result;
   json out = json::array();
   for (const auto& x : r.crossings) {
     json j = {{"mode", x.mode},         {"kind", stability::to_string(x.kind)},
               {"velocity", x.velocity}, {"frequency", x.frequency},
-              {"mach", x.mach},         {"damping_threshold", x.damping_threshold}};
+              {"mach", x.mach},         {"damping_threshold", x.damping_threshold},
+              {"velocity_eas", eas_json(c, x.velocity)}};
     if (x.at_sweep_start) j["at_sweep_start"] = true;  // DESIGN §3: present only when true
     out.push_back(j);
   }
@@ -44,7 +56,8 @@ json case_json(const ResultCase& c) {
     min_damping.push_back({{"mode", m.mode},
                            {"damping", m.damping},
                            {"velocity", m.velocity},
-                           {"required_structural_damping", m.required_structural_damping}});
+                           {"required_structural_damping", m.required_structural_damping},
+                           {"velocity_eas", eas_json(c, m.velocity)}});
   json j = {{"id", c.id},
             {"index", c.index},
             {"key", c.key},
@@ -52,9 +65,10 @@ json case_json(const ResultCase& c) {
             {"parameters", parameters_json(c)},
             {"units", {{"velocity", unit_names(r.units).velocity}, {"frequency", "rad/s"}}},
             {"modes", modes},
-            {"crossings", crossings_json(r)},
+            {"crossings", crossings_json(c)},
             {"min_damping", min_damping}};
   if (r.status == CaseStatus::Failed) j["message"] = r.message;
+  if (std::isfinite(c.conditions.density)) j["density"] = c.conditions.density;
   return j;
 }
 
@@ -74,30 +88,40 @@ std::string modes_text(const stability::CaseResult& r) {
   return out + "\n";
 }
 
-std::string crossings_text(const stability::CaseResult& r, const std::string& v) {
+// EAS column text: 7 digits, "-" when the density is unknown.
+std::string eas_text(const ResultCase& c, double tas) {
+  const double eas = equivalent_airspeed(tas, c.conditions.density, c.result.units);
+  return std::isnan(eas) ? "-" : fmt::format("{:.7g}", eas);
+}
+
+std::string crossings_text(const ResultCase& c, const std::string& v) {
+  const auto& r = c.result;
   if (r.crossings.empty()) return "  crossings: none\n";
   std::string out =
-      fmt::format("  crossings\n    {:<6} {:<20} {:>16} {:>17} {:>8} {:>10}\n", "mode", "kind",
-                  "velocity [" + v + "]", "frequency [rad/s]", "mach", "threshold");
+      fmt::format("  crossings\n    {:<6} {:<20} {:>16} {:>17} {:>8} {:>10} {:>14}\n", "mode", "kind",
+                  "velocity [" + v + "]", "frequency [rad/s]", "mach", "threshold",
+                  "EAS [" + v + "]");
   bool at_start = false;
   for (const auto& x : r.crossings) {
     // velocities to 7 digits: crossings are refined to 1e-6 relative; + 0.0 shows -0 as 0
-    out += fmt::format("    {:<6} {:<20} {:>15.7g}{} {:>17.6g} {:>8.4f} {:>10.4g}\n", x.mode,
+    out += fmt::format("    {:<6} {:<20} {:>15.7g}{} {:>17.6g} {:>8.4f} {:>10.4g} {:>14}\n", x.mode,
                        stability::to_string(x.kind), x.velocity, x.at_sweep_start ? "*" : " ",
-                       x.frequency, x.mach, x.damping_threshold + 0.0);
+                       x.frequency, x.mach, x.damping_threshold + 0.0, eas_text(c, x.velocity));
     at_start = at_start || x.at_sweep_start;
   }
   if (at_start) out += "    * unstable at the first airspeed of the sweep\n";
   return out;
 }
 
-std::string min_damping_text(const stability::CaseResult& r, const std::string& v) {
+std::string min_damping_text(const ResultCase& c, const std::string& v) {
+  const auto& r = c.result;
   if (r.min_damping.empty()) return "";
-  std::string out = fmt::format("  least damping\n    {:<6} {:>12} {:>16} {:>21}\n", "mode",
-                                "zeta min", "velocity [" + v + "]", "required zeta_s");
+  std::string out = fmt::format("  least damping\n    {:<6} {:>12} {:>16} {:>21} {:>14}\n", "mode",
+                                "zeta min", "velocity [" + v + "]", "required zeta_s",
+                                "EAS [" + v + "]");
   for (const auto& m : r.min_damping)
-    out += fmt::format("    {:<6} {:>12.5g} {:>16.7g} {:>21.5g}\n", m.mode, m.damping, m.velocity,
-                       m.required_structural_damping + 0.0);
+    out += fmt::format("    {:<6} {:>12.5g} {:>16.7g} {:>21.5g} {:>14}\n", m.mode, m.damping,
+                       m.velocity, m.required_structural_damping + 0.0, eas_text(c, m.velocity));
   return out;
 }
 
@@ -124,8 +148,8 @@ std::string summary_text(const ResultFile& file) {
     if (r.status == CaseStatus::Failed) out += "  failed: " + r.message + "\n";
     const std::string v = unit_names(r.units).velocity;
     out += modes_text(r);
-    if (r.status == CaseStatus::Ok || !r.crossings.empty()) out += crossings_text(r, v);
-    out += min_damping_text(r, v);
+    if (r.status == CaseStatus::Ok || !r.crossings.empty()) out += crossings_text(c, v);
+    out += min_damping_text(c, v);
     for (const auto& note : r.notes) out += "  note: " + note + "\n";
   }
   return out;

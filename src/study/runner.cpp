@@ -25,6 +25,7 @@
 
 #include "ccflutter/stability/analysis.hpp"
 #include "ccflutter/study/case_key.hpp"
+#include "ccflutter/study/conditions.hpp"
 
 namespace ccflutter::study {
 
@@ -297,9 +298,15 @@ RunReport run_study_with(const LoadedStudy& study, const std::vector<PlannedCase
     file.swept_keys = study.study.swept_keys;
     file.study_cases = static_cast<int>(study.study.cases.size());
     file.complete = true;
-    for (auto& r : results) {
-      if (r) file.cases.push_back(take ? std::move(*r) : *r);
-      else file.complete = false;
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      auto& r = results[i];
+      if (!r) {
+        file.complete = false;
+        continue;
+      }
+      file.cases.push_back(take ? std::move(*r) : *r);
+      // density for EAS and the available damping: the outcome tables (io/outcome_table.hpp)
+      file.cases.back().conditions = case_conditions(study.configs.at(plan[i].index).definition);
     }
     return file;
   };

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "ccflutter/study/adaptive.hpp"
 #include "ccflutter/study/config.hpp"
 
 namespace ccflutter::study {
@@ -19,7 +20,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::vector<std::string> kStudyKeys = {"study", "description", "base", "set", "sweep"};
+const std::vector<std::string> kStudyKeys = {"study", "description", "base", "set", "sweep",
+                                             "search", "refine"};
 const std::vector<std::string> kGroupKinds = {"product", "zip"};
 
 bool contains(const std::vector<std::string>& v, const std::string& x) {
@@ -189,6 +191,11 @@ class Resolver {
     if (const Value* s = tree.find("sweep"); s && !s->is_null() && chain_.size() > 1)
       d_.error(s->location(), "sweep",
                "a study used as a base gives one config and cannot sweep; sweep in the top study");
+    for (const char* adaptive : {"search", "refine"})
+      if (const Value* s = tree.find(adaptive); s && !s->is_null() && chain_.size() > 1)
+        d_.error(s->location(), adaptive,
+                 fmt::format("a study used as a base gives one config; put {}: in the top study",
+                             adaptive));
     Value out = bases(tree.find("base"));
     if (const Value* s = tree.find("set"); s && s->is_map()) apply_set_map(out, *s);
     return out;
@@ -664,6 +671,8 @@ Study load_study(const std::string& path, const std::vector<std::string>& set_ov
     s.name = name->text();
   if (const Value* x = file.find("description"); x && x->is_scalar()) s.description = x->text();
   expand_study(s, file, base, set_overrides, d);
+  s.adaptive = read_adaptive_spec(file, s, d);  // search: / refine: (study/adaptive.hpp)
+  d.throw_if_any();
   return s;
 }
 

@@ -13,17 +13,22 @@
 //                config_yaml, velocity (dimension scale of the [nV, ...] datasets), mach,
 //                eigenvalue {r, i}, damping, frequency, mode_label, natural_frequency,
 //                tracking_confidence, tracking_flagged (int8), crossings and min_damping
-//                (compound tables), notes
+//                (compound tables), notes; extensions: attrs density, speed_of_sound and
+//                structural_damping of the case (result files only; absent when unknown)
+//   /study/outcomes/  outcome tables computed from the cases (modes, cases, events) and the
+//                design tables of search and refine studies (docs/OUTCOMES.md)
 // Every dataset has a "units" attribute ("1" dimensionless, "" text, "config" for swept keys:
 // the units of that config key, DESIGN §4). Cases are stored in index order; a failed case
 // keeps its group with whatever arrays it has (zero-length datasets otherwise).
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "ccflutter/core/error.hpp"
+#include "ccflutter/io/table.hpp"
 #include "ccflutter/stability/case_result.hpp"
 
 namespace ccflutter::io {
@@ -32,6 +37,14 @@ inline constexpr const char* kResultSchema = "ccflutter";
 inline constexpr const char* kCaseEntrySchema = "ccflutter-case";
 /// Written by this build; any 1.x is read (minor versions only add).
 inline constexpr const char* kSchemaVersion = "1.0";
+
+/// The conditions of a case a reader of its outcomes needs (EAS, the available damping); NaN when
+/// unknown (a file written before they were stored).
+struct CaseConditions {
+  double density = std::numeric_limits<double>::quiet_NaN();         ///< [slug/ft^3 or kg/m^3]
+  double speed_of_sound = std::numeric_limits<double>::quiet_NaN();  ///< [ft/s or m/s]
+  double structural_damping = std::numeric_limits<double>::quiet_NaN();  ///< zeta_s
+};
 
 /// One case of a study and its outcome.
 struct ResultCase {
@@ -42,6 +55,7 @@ struct ResultCase {
   /// Swept key -> value as YAML text ("45", "base"); one per ResultFile::swept_keys, in its order.
   std::vector<std::pair<std::string, std::string>> parameters;
   stability::CaseResult result;
+  CaseConditions conditions;  ///< stored in result files, not in cache entries
 };
 
 /// The whole output of one study run (or of one shard of it).
@@ -54,6 +68,9 @@ struct ResultFile {
   std::vector<std::string> swept_keys;
   std::vector<ResultCase> cases;  ///< in index order
   int study_cases = 0;            ///< cases in the whole study (a shard has fewer); 0 = unknown
+  /// Tables of a search or refine study (study/adaptive.hpp), stored beside the outcome tables
+  /// under /study/outcomes; empty for an ordinary study.
+  std::vector<OutcomeTable> design_tables;
 };
 
 /// Any problem reading an input file as a ccflutter result or case entry: missing, not HDF5,

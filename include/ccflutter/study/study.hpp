@@ -7,6 +7,7 @@
 // within a product the last key varies fastest; a zip group is one loop over its common length.
 
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -14,6 +15,8 @@
 #include "ccflutter/study/value.hpp"
 
 namespace ccflutter::study {
+
+struct AdaptiveSpec;  // study/adaptive.hpp
 
 /// More cases than this is an input error, detected before any case is built.
 constexpr std::size_t kMaxCases = 100'000;
@@ -35,6 +38,9 @@ struct Study {
   std::vector<std::string> swept_keys;  ///< in expansion order of the groups
   std::vector<StudyCase> cases;
   std::vector<std::string> input_files;  ///< the study and every base file it read
+  /// `search:` or `refine:` (study/adaptive.hpp): the cases above are the sweep, the adaptive
+  /// runner adds the evaluations; null for an ordinary study.
+  std::shared_ptr<const AdaptiveSpec> adaptive;
 };
 
 /// Parse `key.path=value` (value in YAML) and apply it to `tree`; throws InputError.
