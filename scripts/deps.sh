@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev libsuitesparse-dev libhdf5-dev hdf5-tools
   libcli11-dev catch2 libtbb-dev libspectra-dev libfmt-dev nlohmann-json3-dev
   libopenmpi-dev openmpi-bin libbenchmark-dev
-  python3-h5py python3-numpy python3-matplotlib
+  python3-h5py python3-numpy python3-matplotlib python3-pandas
 )
 # The hardening stages of .ci/run (scripts/ci_hardening.sh): clang and its runtimes for libFuzzer,
 # llvm for llvm-symbolizer (readable sanitizer stacks).

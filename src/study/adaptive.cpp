@@ -208,7 +208,8 @@ struct Point {
 /// A combination of the other swept parameters, solved on its own.
 struct Task {
   int number = 0;
-  std::string id;
+  std::string id;      // in the tables: the combination's case id, or the study name
+  std::string prefix;  // of its evaluation case ids ("" when no other parameter is swept)
   std::vector<std::pair<std::string, std::string>> others;  // other swept key -> YAML text
   const StudyCase* model = nullptr;  // the case evaluations are made from
   std::vector<Point> points;         // every evaluation, in order
@@ -249,7 +250,7 @@ StudyCase evaluation_case(const Task& task, const std::string& parameter, const 
     }
   }
   if (!replaced) c.parameters.emplace_back(parameter, v);
-  c.id = sanitize_id(fmt::format("{}{}{}={}", task.id, task.id.empty() ? "" : "_", label,
+  c.id = sanitize_id(fmt::format("{}{}{}={}", task.prefix, task.prefix.empty() ? "" : "_", label,
                                  format_number(x)));
   return c;
 }
@@ -340,7 +341,7 @@ class Search {
       if (static_cast<int>(t) % options.shard_count != options.shard_index) continue;
       SearchTask task;
       task.number = static_cast<int>(t);
-      task.id = cases[t].id;
+      task.id = task.prefix = cases[t].id;
       task.model = &cases[t];
       for (const auto& [k, v] : cases[t].parameters) task.others.emplace_back(k, v.is_scalar() ? v.text() : canonical(v));
       tasks_.push_back(std::move(task));
@@ -410,8 +411,8 @@ class Search {
       for (auto& root : task.roots)
         if (root.status.empty()) finish(root, "interrupted");
       if (task.stopped || (interrupted && !task.scanned)) task.status = "interrupted";
-      else if (std::any_of(task.roots.begin(), task.roots.end(),
-                           [](const SearchRoot& r) { return r.status == "failed"; }))
+      else if (std::any_of(task.points.begin(), task.points.end(),
+                           [](const Point& p) { return p.failed(); }))
         task.status = "failed";
     }
     std::vector<Task*> tasks;
@@ -569,7 +570,12 @@ class Search {
         auto outcome = [&](double f) { return std::isfinite(f) ? f + spec_.target : kNaN; };
         const double f_lo = !found ? kNaN : root->x <= root->other ? root->fx : root->f_other;
         const double f_hi = !found ? kNaN : root->x <= root->other ? root->f_other : root->fx;
-        const std::string status = root ? root->status : task.stopped ? "interrupted" : "not_bracketed";
+        const bool scan_failed = std::any_of(task.points.begin(), task.points.end(),
+                                             [](const Point& p) { return p.failed(); });
+        const std::string status = root           ? root->status
+                                   : task.stopped ? "interrupted"
+                                   : scan_failed  ? "failed"  // the crossing may lie at a failed case
+                                                  : "not_bracketed";
         std::size_t k = base;
         t.columns[k++].texts.push_back(status);
         t.columns[k++].numbers.push_back(root ? static_cast<double>(r + 1) : 0.0);
@@ -661,8 +667,8 @@ class Refine {
       if (fresh) {
         RefineTask t;
         t.number = static_cast<int>(all.size());
-        t.id = sanitize_id(fmt::format("{}", fmt::join(id_parts, "_")));
-        if (id_parts.empty()) t.id = "";
+        t.prefix = id_parts.empty() ? "" : sanitize_id(fmt::format("{}", fmt::join(id_parts, "_")));
+        t.id = id_parts.empty() ? sanitize_id(study.study.name) : t.prefix;
         t.others = others;
         t.model = &c;
         all.push_back(std::move(t));
@@ -767,8 +773,8 @@ class Refine {
       for (auto& in : task.intervals)
         if (in.status.empty()) in.status = "interrupted";
       if (task.stopped || (interrupted && task.order.empty())) task.status = "interrupted";
-      else if (std::any_of(task.intervals.begin(), task.intervals.end(),
-                           [](const Interval& i) { return i.status == "failed"; }))
+      else if (std::any_of(task.points.begin(), task.points.end(),
+                           [](const Point& p) { return p.failed(); }))
         task.status = "failed";
     }
     std::vector<Task*> tasks;
