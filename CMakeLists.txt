@@ -127,6 +127,21 @@ if(CCFLUTTER_TESTS)
                    $<TARGET_FILE:ccflutter> ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties("regression: reduced paper studies equal their baselines"
                        PROPERTIES TIMEOUT 900)
+  # Outcome tables and design plots (issue 15): pandas reads `ccflutter table` and its numbers
+  # equal `summary --json` for the regression baselines and a fresh run; plot_design.py draws
+  # every kind of plot with the case ids beside it.
+  add_test(NAME "scripts: ccflutter table loads in pandas and equals summary --json"
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/test_outcome_tables.py
+                   $<TARGET_FILE:ccflutter>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests/regression/baselines/reg_fig06_cantilever_high_blowing.h5
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests/regression/baselines/reg_fig10_aircraft_sweep_at_cg.h5
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests/regression/baselines/reg_r09_static_stability.h5
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests/regression/studies/reg_fig10_aircraft_sweep_at_cg.yaml
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  add_test(NAME "scripts: plot_design.py draws trend, map, search, boundary and envelope plots"
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/test_plot_design.py
+                   $<TARGET_FILE:ccflutter> ${CMAKE_CURRENT_SOURCE_DIR}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   add_test(NAME "scripts: plot_study.py draws every plot of a result file"
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/test_plot_study.sh
                    ${CMAKE_CURRENT_SOURCE_DIR}/tests/regression/baselines/reg_fig10_aircraft_sweep_at_cg.h5

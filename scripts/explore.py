@@ -299,6 +299,9 @@ def read_study_outcomes(f):
     /study/outcomes). Returned as raw rows for the page to show instead of the derived table;
     None when absent, and then the page derives its table from the per-case tables."""
     if "study" in f and "outcomes" in f["study"]:
+        outcomes = f["study"]["outcomes"]
+        if isinstance(outcomes, h5py.Group):  # docs/OUTCOMES.md: one table per case and mode
+            return table_rows(outcomes, "modes")
         return table_rows(f["study"], "outcomes")
     return None
 

@@ -264,10 +264,10 @@ def plot_map(study, swept, tables, args):
     else:
         raise UsageError("map needs at least three cases with a value")
     fig.colorbar(cf, ax=ax, label=label_of(t, args.outcome))
-    ax.scatter(x[~missing], y[~missing], s=10, c="k", label="case")
+    ax.scatter(x[~missing], y[~missing], s=10, c="k", label="case", clip_on=False, zorder=3)
     if missing.any():
         ax.scatter(x[missing], y[missing], s=16, facecolors="none", edgecolors="k",
-                   label="no event up to V_max")
+                   label="no event up to V_max", clip_on=False, zorder=3)
     ax.plot([], [], color="r", lw=2, label=f"{args.outcome} = {limit_text}")
     ax.fill_between([], [], [], facecolor="none", hatch="//", label="stable side")
     ax.set_xlabel(label_of(t, args.x))

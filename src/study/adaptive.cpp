@@ -511,8 +511,14 @@ class Search {
       root.status = status;
       return;
     }
-    // Converged. A bracket that shrank far below the scan's but whose ends still differ by most
-    // of the scan bracket's outcome difference holds a jump, not a crossing.
+    // Converged. An end without a value (no onset up to the last airspeed) means the bracket
+    // closed on where the event leaves the airspeed range, not on the target.
+    if (!std::isfinite(root.fx) || !std::isfinite(root.f_other)) {
+      root.status = "beyond_airspeed_range";
+      return;
+    }
+    // A bracket that shrank far below the scan's but whose ends still differ by most of the scan
+    // bracket's outcome difference holds a jump, not a crossing.
     const double span0 = std::abs(root.f_hi - root.f_lo);
     const double span = std::abs(root.fx - root.f_other);
     const double shrink = std::abs(root.other - root.x) / std::abs(root.hi - root.lo);

@@ -82,8 +82,20 @@ class BlockReader {
     return static_cast<int>(*x);
   }
 
-  /// tolerance (relative, > 0) and absolute_tolerance (>= 0).
+  /// tolerance (relative) and absolute_tolerance: the larger applies; absolute_tolerance alone
+  /// replaces the default relative one.
   void tolerances(double& relative, double& absolute) {
+    const Value* rel = find("tolerance");
+    const Value* abs = find("absolute_tolerance");
+    if (abs && !abs->is_null() && (!rel || rel->is_null())) {
+      relative = 0;
+      if (auto x = number("absolute_tolerance", absolute, "in the parameter's units")) {
+        if (*x <= 0) error(abs->location(), "absolute_tolerance",
+                           fmt::format("must be positive, got {}", *x));
+        else absolute = *x;
+      }
+      return;
+    }
     if (auto x = number("tolerance", relative, "relative tolerance")) {
       if (*x < 1e-10 || *x >= 1) error(find("tolerance")->location(), "tolerance",
                                        fmt::format("must be from 1e-10 to below 1, got {}", *x));

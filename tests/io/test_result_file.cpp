@@ -170,8 +170,8 @@ print(len(datasets))
   const int status = std::system(cmd.c_str());
   INFO(slurp(out));
   REQUIRE(status == 0);
-  // /study: 3 + 2 parameters; /provenance: 1; per case 13
-  CHECK(std::stoi(slurp(out)) == 32);
+  // /study: 3 + 2 parameters + 3 outcome tables (modes, cases, events); /provenance: 1; per case 13
+  CHECK(std::stoi(slurp(out)) == 35);
 }
 
 TEST_CASE("a truncated file, random bytes and foreign HDF5 files give ResultFileError", "[io]") {

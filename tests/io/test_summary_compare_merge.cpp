@@ -51,16 +51,17 @@ TEST_CASE("summary_json has the field names and types of DESIGN section 3", "[io
   CHECK(c["modes"][1] == json({{"label", "1B"}, {"natural_frequency", 12.3}}));
   REQUIRE(c["crossings"].size() == 3);
   CHECK(keys_of(c["crossings"][0]) == Keys{"at_sweep_start", "damping_threshold", "frequency",
-                                           "kind", "mach", "mode", "velocity"});
+                                           "kind", "mach", "mode", "velocity", "velocity_eas"});
+  CHECK(c["crossings"][0]["velocity_eas"].is_null());  // the fixture's density is not known
   CHECK(c["crossings"][0]["at_sweep_start"] == true);
   CHECK(c["crossings"][0]["kind"] == "flutter_onset");
   CHECK(keys_of(c["crossings"][1]) ==
-        Keys{"damping_threshold", "frequency", "kind", "mach", "mode", "velocity"});
+        Keys{"damping_threshold", "frequency", "kind", "mach", "mode", "velocity", "velocity_eas"});
   CHECK(c["crossings"][1]["kind"] == "flutter_recovery");
   CHECK(c["crossings"][2]["kind"] == "divergence_onset");
   REQUIRE(c["min_damping"].size() == 3);
   CHECK(keys_of(c["min_damping"][1]) ==
-        Keys{"damping", "mode", "required_structural_damping", "velocity"});
+        Keys{"damping", "mode", "required_structural_damping", "velocity", "velocity_eas"});
   CHECK(c["min_damping"][1]["required_structural_damping"] == 0.05);
   const json& failed = s["cases"][1];
   CHECK(failed["status"] == "failed");
