@@ -12,9 +12,13 @@ PAGES := $(patsubst studies/%.yaml,results/%.html,$(STUDIES))
 EXPLORER := scripts/explore.py $(wildcard scripts/explore/*) package-lock.json
 DEPDIR := results/.deps
 
+# Outcome tables as CSV (docs/OUTCOMES.md): results/tables/<study>_{modes,cases,events}.csv, and the
+# design tables of search/refine studies (<study>_{tasks,search,refine}.csv).
+TABLES := $(patsubst studies/%.yaml,results/tables/%_modes.csv,$(STUDIES))
+
 .PHONY: all
-all: results/REPORT.md results/index.html
-	@echo "make paper: $(words $(RESULTS)) result files, plots in results/plots/, report in results/REPORT.md, explorer in results/index.html"
+all: results/REPORT.md results/index.html $(TABLES) results/plots/.design_stamp
+	@echo "make paper: $(words $(RESULTS)) result files, plots in results/plots/, report in results/REPORT.md, explorer in results/index.html, tables in results/tables/"
 
 # Exit code 1 means some cases failed: the file is written with them marked, and the report
 # shows them; anything else (invalid input, I/O) stops make.
@@ -37,5 +41,16 @@ results/%.html: results/%.h5 $(EXPLORER)
 
 results/index.html: $(PAGES)
 	@$(PYTHON) scripts/explore.py --index $@ --report REPORT.md $(RESULTS) > /dev/null
+
+results/tables/%_modes.csv: results/%.h5 $(CCFLUTTER)
+	@mkdir -p results/tables
+	@for t in $$($(CCFLUTTER) table $< --list | tac); do \
+	  $(CCFLUTTER) table $< --csv --table $$t > results/tables/$*_$$t.csv.tmp && mv results/tables/$*_$$t.csv.tmp results/tables/$*_$$t.csv || exit 1; done
+
+# Trends, maps, search, boundary and envelope plots from the outcome tables (scripts/plot_design.py).
+results/plots/.design_stamp: $(RESULTS) scripts/plot_design.py
+	@mkdir -p results/plots
+	@$(PYTHON) scripts/plot_design.py auto $(RESULTS) -o results/plots > results/plots/design_index.txt
+	@touch $@
 
 -include $(wildcard $(DEPDIR)/*.d)

@@ -126,6 +126,24 @@ def read_tables(path):
     return study, swept, tables
 
 
+SELECT = []  # (key, value text) pairs of --select, applied to every table read
+
+
+def select_rows(t):
+    """The rows of t whose swept parameters have the --select values."""
+    for key, value in SELECT:
+        column = t[key]
+        if t.numeric(key):
+            try:
+                mask = np.isclose(np.asarray(column, dtype=float), float(value), rtol=1e-12, atol=0)
+            except ValueError as e:
+                raise UsageError(f"--select {key}={value}: {key} is numeric") from e
+        else:
+            mask = column == value
+        t = t.where(mask)
+    return t
+
+
 def pick_table(tables, outcome, mode):
     """The table holding `outcome`: modes (when a mode is given, rows of it), else cases."""
     if mode:
@@ -137,6 +155,9 @@ def pick_table(tables, outcome, mode):
         t = tables["cases"]
     t["case_id"]
     t[outcome]
+    t = select_rows(t)
+    if not len(t):
+        raise UsageError("no rows left after --select")
     return t
 
 
@@ -151,8 +172,22 @@ def is_onset(column):
         not column.endswith(("_frequency", "_at_sweep_start"))
 
 
+# Units of common swept config keys (docs/CONFIG.md), US and SI.
+KEY_UNITS = {
+    "wing.sweep": ("deg", "deg"), "flight.alpha": ("deg", "deg"),
+    "flight.altitude": ("ft", "m"), "fuselage.pitch_inertia": ("slug ft^2", "kg m^2"),
+    "fuselage.mass": ("slug", "kg"), "wing.EI": ("lbf ft^2", "N m^2"),
+    "wing.GJ": ("lbf ft^2", "N m^2"), "wing.root_offset": ("ft", "m"), "tail.arm": ("ft", "m"),
+    "tail.area": ("ft^2", "m^2"), "wing.semispan": ("ft", "m"), "wing.chord": ("ft", "m"),
+    "section.omega_h": ("rad/s", "rad/s"), "section.omega_theta": ("rad/s", "rad/s"),
+}
+
+
 def label_of(table, column):
     unit = table.unit(column)
+    if unit == "config" and column in KEY_UNITS:
+        systems = set(table["unit_system"]) if table.has("unit_system") else {"US"}
+        unit = KEY_UNITS[column][1 if systems == {"SI"} else 0] if len(systems) <= 1 else ""
     return f"{column} [{unit}]" if unit and unit not in ("1", "config") else column
 
 
@@ -222,7 +257,7 @@ def plot_trend(study, swept, tables, args):
     ax.set_xlabel(label_of(t, args.x))
     ax.set_ylabel(label_of(t, args.outcome) + (f" ({args.mode})" if args.mode else ""))
     ax.grid(alpha=0.3)
-    if args.by or args.limit is not None:
+    if ax.get_legend_handles_labels()[1]:
         ax.legend(fontsize=8)
     finish(fig, args.output, f"{study}: {args.outcome}" + (f" of {args.mode}" if args.mode else ""))
     write_csv(args.output, [args.x, args.by or "", args.outcome, "no_event_in_range", "case_id"],
@@ -242,6 +277,11 @@ def plot_map(study, swept, tables, args):
         limit = np.asarray(t[args.limit], dtype=float)
         limit_text = args.limit
     stable_below = args.stable == "below" if args.stable else not is_speed(t, args.outcome)
+    pairs = list(zip(x, y))
+    if len(set(pairs)) != len(pairs):
+        others = [k for k in swept if k not in (args.x, args.y) and t.has(k) and len(set(t[k])) > 1]
+        raise UsageError(f"cases repeat at the same ({args.x}, {args.y}): the study also varies "
+                         f"{', '.join(others) or 'another parameter'}; pick one with --select KEY=VALUE")
     margin = (limit - z) if stable_below else (z - limit)  # > 0 on the stable side
     xs, ys = np.unique(x), np.unique(y)
     fig, ax = plt.subplots(figsize=(6.4, 4.8))
@@ -325,7 +365,9 @@ def plot_search(study, swept, tables, args):
                 rows.append([task, task_id, "", "", s["status"][i], 0, ""])
     ax.axhline(target, color="k", ls="--", lw=1, label=f"target {target:g}")
     ax.plot([], [], "x", color="0.3", label="root-finder evaluation")
-    ax.set_xlabel(parameter)
+    if a.get("scale") == "log":
+        ax.set_xscale("log")
+    ax.set_xlabel(label_of(t, parameter))
     ax.set_ylabel(label_of(t, outcome) + (f" ({mode})" if mode else ""))
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
@@ -350,10 +392,11 @@ def plot_search(study, swept, tables, args):
             if nb.any():
                 ax2.plot(x[nb], np.full(nb.sum(), float(a["range_high"])), "x", color="k",
                          label="not bracketed (at range end)" if g == groups[0] else None)
-        ax2.set_xlabel(xkey)
-        ax2.set_ylabel(f"critical {parameter}")
+        ax2.set_xlabel(label_of(t, xkey))
+        ax2.set_ylabel("critical " + label_of(t, parameter))
         ax2.grid(alpha=0.3)
-        ax2.legend(fontsize=7)
+        if ax2.get_legend_handles_labels()[1]:
+            ax2.legend(fontsize=7)
     finish(fig, args.output, f"{study}: {parameter} where {outcome}"
            + (f" of {mode}" if mode else "") + f" = {target:g}")
     write_csv(args.output, ["task", "task_id", parameter, outcome, "status", "root", "case_id"],
@@ -361,7 +404,7 @@ def plot_search(study, swept, tables, args):
 
 
 def plot_boundary(study, swept, tables, args):
-    e = tables["events"]
+    e = select_rows(tables["events"])
     key = args.x or next((k for k in swept if e.has(k) and e.numeric(k)), None)
     if key is None:
         raise UsageError("boundary needs a numeric swept parameter (--x)")
@@ -395,13 +438,14 @@ def plot_boundary(study, swept, tables, args):
     ax.set_xlabel(label_of(e, key))
     ax.set_ylabel(f"{speed.upper()} [{e.unit(speed)}]")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, ncol=2)
+    if ax.get_legend_handles_labels()[1]:
+        ax.legend(fontsize=7, ncol=2)
     finish(fig, args.output, f"{study}: onset and recovery speeds")
     write_csv(args.output, [key, "mode", "kind", "occurrence", speed, "case_id"], rows)
 
 
 def plot_envelope(study, swept, tables, args):
-    c = tables["cases"]
+    c = select_rows(tables["cases"])
     key = args.x or "flight.altitude"
     alt = numeric_key(c, key)
     if args.mode:
@@ -478,8 +522,12 @@ def plot_auto(path, outdir):
         for k, v in kw.items():
             setattr(a, k, v)
         a.output = str(out / f"{study}_design_{kind}.png")
-        fn(study, swept, tables, a)
-        made.append(a.output)
+        try:
+            fn(study, swept, tables, a)
+            made.append(a.output)
+        except (UsageError, ValueError, RuntimeError) as e:  # a study this plot does not suit
+            plt.close("all")
+            print(f"plot_design.py: {study}: no {kind} plot: {e}", file=sys.stderr)
 
     numeric = [k for k in swept if tables["cases"].has(k) and tables["cases"].numeric(k)
                and len(set(tables["cases"][k])) > 1]
@@ -519,7 +567,14 @@ def main(argv=None):
     p.add_argument("--speed", choices=["tas", "eas"], default="tas", help="boundary: speed axis")
     p.add_argument("--limit-eas", type=float, help="envelope: limit line in EAS (e.g. 1.15 V_D)")
     p.add_argument("--limit-label", help="envelope: legend text of the limit line")
+    p.add_argument("--select", action="append", default=[], metavar="KEY=VALUE",
+                   help="only cases with this swept value (repeatable), e.g. fuselage.mass=427.7")
     args = p.parse_args(argv)
+    for item in args.select:
+        if "=" not in item:
+            print(f"plot_design.py: --select {item}: write KEY=VALUE", file=sys.stderr)
+            return 2
+        SELECT.append(tuple(item.split("=", 1)))
     try:
         if args.kind == "auto":
             for f in args.files:

@@ -15,7 +15,7 @@ namespace {
 
 struct TableArgs {
   std::string file, table = "modes", mode, where, columns;
-  bool csv = false, json = false;
+  bool csv = false, json = false, list = false;
 };
 
 // What the text form shows unless --columns says otherwise (CSV and JSON have every column).
@@ -70,6 +70,10 @@ int print_table(const TableArgs& a) {
     names.push_back(t.name);
     if (t.name == a.table) chosen = &t;
   }
+  if (a.list) {
+    for (const auto& n : names) std::cout << n << '\n';
+    return kOk;
+  }
   if (!chosen)
     bad_option("--table", fmt::format("'{}' is not a table of {}; it has: {}", a.table, a.file,
                                       fmt::join(names, ", ")));
@@ -118,6 +122,7 @@ Command add_table(CLI::App& app) {
                   "modes (default: one row per case and mode), cases (one row per case: the first "
                   "instability of any mode), events (one row per crossing), search, refine")
       ->capture_default_str();
+  sub->add_flag("--list", a->list, "print the names of the file's tables, one per line");
   sub->add_option("--mode", a->mode, "only rows of this mode label (1B, 2B, 1T, SP, ...)");
   sub->add_option("--where", a->where,
                   "only rows where EXPR holds, e.g. \"wing.sweep == 45 and "

@@ -22,6 +22,8 @@ import numpy as np
 import pandas as pd
 
 failures = []
+NA_TEXTS = {"", "null", "NULL", "NA", "N/A", "n/a", "NaN", "nan", "None", "<NA>", "#N/A", "-NaN",
+            "-nan", "1.#IND", "1.#QNAN", "#NA", "#N/A N/A", "-1.#IND", "-1.#QNAN"}
 
 
 def check(ok, what):
@@ -81,8 +83,9 @@ def check_file(ccflutter, path):
         for key, value in c["parameters"].items():
             if isinstance(value, (int, float)):
                 same(row[key], value, f"{where} parameter {key}")
-            else:
-                check(str(row[key]) == value, f"{where} parameter {key}")
+            else:  # pandas reads the texts null, NA, ... as NaN (its default na_values)
+                check(str(row[key]) == value or (pd.isna(row[key]) and value in NA_TEXTS),
+                      f"{where} parameter {key}: {row[key]!r} != {value!r}")
     for _, row in cases.iterrows():
         c = by_case[row["case_id"]]
         where = f"{path} {row['case_id']}"
