@@ -33,8 +33,8 @@ results/plots/.stamp: $(RESULTS) scripts/plot_study.py
 	@$(PYTHON) scripts/plot_study.py $(RESULTS) -o results/plots > results/plots/index.txt
 	@touch $@
 
-results/REPORT.md: $(RESULTS) results/plots/.stamp scripts/make_report.py
-	@$(PYTHON) scripts/make_report.py --results results --plots results/plots -o $@
+results/REPORT.md: $(RESULTS) results/plots/.stamp scripts/make_report.py scripts/claims.yaml
+	@$(PYTHON) scripts/make_report.py --results results --plots results/plots -o $@ --json results/REPORT.json
 
 results/%.html: results/%.h5 $(EXPLORER)
 	@$(PYTHON) scripts/explore.py $< -o $@ > /dev/null

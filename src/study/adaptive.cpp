@@ -110,6 +110,8 @@ class Evaluator {
       if (entry.key != p.key)
         throw io::ResultFileError(fmt::format("{}: holds the case of key {}", path, entry.key));
       out = result_case(round, i, std::move(entry.result));
+      out->software_version = entry.software_version;  // a cached case keeps the provenance
+      out->git_commit = entry.git_commit;              // of its computation
       ++report_.cached;
       return true;
     } catch (const std::exception& e) {
