@@ -51,6 +51,10 @@ results/tables/%_modes.csv: results/%.h5 $(CCFLUTTER)
 results/plots/.design_stamp: $(RESULTS) scripts/plot_design.py
 	@mkdir -p results/plots
 	@$(PYTHON) scripts/plot_design.py auto $(RESULTS) -o results/plots > results/plots/design_index.txt
+	@# the Goland envelope with a stated limit: 1.15 V_D for an assumed dive speed V_D = 105 m/s EAS
+	@$(PYTHON) scripts/plot_design.py envelope results/design_envelope_goland.h5 --limit-eas 120.75 \
+	  --limit-label "1.15 V_D (V_D = 105 m/s EAS, assumed)" \
+	  -o results/plots/design_envelope_goland_design_envelope.png >> results/plots/design_index.txt
 	@touch $@
 
 -include $(wildcard $(DEPDIR)/*.d)

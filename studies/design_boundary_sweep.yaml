@@ -1,4 +1,4 @@
-# Worked example (docs/DESIGN_STUDIES.md, issue 15 item 4): flutter and divergence boundaries of
+# Worked example (docs/OUTCOMES.md, issue 15 item 4): flutter and divergence boundaries of
 # the free-free aircraft of Fig. 10 (wing root at the CG, no tail, high blowing) against wing
 # sweep. The sweep's 7 angles show which events exist; wherever two neighbouring angles differ
 # (the 2B hump mode vanishes with aft sweep, the short period turns from an oscillatory to a

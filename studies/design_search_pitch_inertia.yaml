@@ -1,4 +1,4 @@
-# Worked example (docs/DESIGN_STUDIES.md, issue 15 item 3): how much fuselage pitch inertia may
+# Worked example (docs/OUTCOMES.md, issue 15 item 3): how much fuselage pitch inertia may
 # the free-free aircraft of Figs. 10/11 (wing root at the CG, no tail, high blowing) have before
 # its 1B mode needs more than 5 % structural damping? Solved for each sweep angle: a coarse scan
 # of 9 inertias brackets every crossing of the target, Brent's method closes in on it to 1e-5

@@ -364,6 +364,14 @@ class Search {
       for (std::size_t r = 0; r < task.roots.size(); ++r) {
         SearchRoot& root = task.roots[r];
         if (!root.status.empty() || !root.solver) continue;
+        // A point evaluated before (the root finder may return to one) is told at once.
+        for (const Point* seen = known(task, root.solver->next()); seen && !root.solver->converged();
+             seen = known(task, root.solver->next()))
+          root.solver->tell(value(*seen));
+        if (root.solver->converged()) {
+          finish(root, "");
+          continue;
+        }
         if (task.evaluations >= spec_.max_evaluations) {
           finish(root, "max_evaluations");
           continue;
@@ -410,9 +418,13 @@ class Search {
   /// Every evaluated case, the design tables.
   void finish_file(io::ResultFile& file, bool interrupted) {
     for (auto& task : tasks_) {
+      bool cut = false;
       for (auto& root : task.roots)
-        if (root.status.empty()) finish(root, "interrupted");
-      if (task.stopped || (interrupted && !task.scanned)) task.status = "interrupted";
+        if (root.status.empty()) {
+          finish(root, "interrupted");
+          cut = true;
+        }
+      if (cut || task.stopped || (interrupted && !task.scanned)) task.status = "interrupted";
       else if (std::any_of(task.points.begin(), task.points.end(),
                            [](const Point& p) { return p.failed(); }))
         task.status = "failed";
@@ -437,11 +449,16 @@ class Search {
                                    : spec_.low + (spec_.high - spec_.low) * u);
   }
 
-  /// Add the evaluation of task t at x (or reuse an earlier one at the same x); its point index.
+  /// An evaluated point of the task at exactly x with a value (not failed), or null.
+  const Point* known(const SearchTask& task, double x) const {
+    for (const auto& p : task.points)
+      if (p.x == x && p.result && !p.failed()) return &p;
+    return nullptr;
+  }
+
+  /// Add the evaluation of task t at x; its point index.
   std::size_t ask(std::size_t t, double x, std::vector<StudyCase>& cases) {
     SearchTask& task = tasks_[t];
-    for (std::size_t p = 0; p < task.points.size(); ++p)
-      if (task.points[p].x == x) return p;
     const int index = task.number * spec_.max_evaluations + task.evaluations++;
     cases.push_back(evaluation_case(task, spec_.parameter, label_, x, index));
     task.points.push_back(Point{x, std::nullopt});
@@ -778,9 +795,13 @@ class Refine {
 
   void finish_file(io::ResultFile& file, bool interrupted) {
     for (auto& task : tasks_) {
+      bool cut = false;
       for (auto& in : task.intervals)
-        if (in.status.empty()) in.status = "interrupted";
-      if (task.stopped || (interrupted && task.order.empty())) task.status = "interrupted";
+        if (in.status.empty()) {
+          in.status = "interrupted";
+          cut = true;
+        }
+      if (cut || task.stopped || (interrupted && task.order.empty())) task.status = "interrupted";
       else if (std::any_of(task.points.begin(), task.points.end(),
                            [](const Point& p) { return p.failed(); }))
         task.status = "failed";

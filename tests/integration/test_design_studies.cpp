@@ -123,7 +123,7 @@ search:
   fs::remove_all(dir);
 }
 
-TEST_CASE("a search per combination; shards split the tasks and merge to the same file",
+TEST_CASE("a search per combination, shards split the tasks and merge to the same file",
           "[design][search]") {
   const auto dir = temp_dir("design_shards");
   const std::string study = write(dir / "s.yaml", "study: s\nbase: " + kSection + R"(
@@ -176,7 +176,7 @@ search:
   fs::remove_all(dir);
 }
 
-TEST_CASE("search outcomes: not bracketed with the range seen; beyond the airspeed range",
+TEST_CASE("search outcomes: not bracketed with the range seen, beyond the airspeed range",
           "[design][search]") {
   const auto dir = temp_dir("design_nb");
   const std::string study = write(dir / "nb.yaml", "study: nb\nbase: " + kSection + R"(
@@ -255,7 +255,7 @@ refine: {parameter: section.omega_theta, absolute_tolerance: 0.01}
   fs::remove_all(dir);
 }
 
-TEST_CASE("ccflutter table: text, CSV, JSON; bad options exit 2 and say why", "[design][table]") {
+TEST_CASE("ccflutter table: text, CSV, JSON, bad options exit 2 and say why", "[design][table]") {
   const auto dir = temp_dir("design_table");
   const std::string out = (dir / "hp.h5").string();
   REQUIRE(run_cli("run " + kSection + " -q --no-cache -o " + out).exit_code == 0);

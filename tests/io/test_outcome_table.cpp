@@ -124,7 +124,7 @@ TEST_CASE("the modes table: first onset, last recovery, counts, EAS with the cas
   CHECK(col(m, "label").kind == TableColumn::Kind::Text);
 }
 
-TEST_CASE("the cases table: the first instability of any mode; a failed case keeps its row",
+TEST_CASE("the cases table: the first instability of any mode, a failed case keeps its row",
           "[io][outcomes]") {
   const auto all_c = outcome_tables(outcome_file());
   const OutcomeTable& c = table(all_c, "cases");
@@ -163,7 +163,7 @@ TEST_CASE("the events table numbers the occurrences of each mode and kind by air
   CHECK(txt(e, "mode", 3) == "2B");
 }
 
-TEST_CASE("case_outcome gives what the tables show; unknown columns are errors", "[io][outcomes]") {
+TEST_CASE("case_outcome gives what the tables show, unknown columns are errors", "[io][outcomes]") {
   const ResultFile f = outcome_file();
   CHECK(case_outcome(f.cases[0], "required_structural_damping", "1B") == 0.04);
   CHECK(case_outcome(f.cases[0], "flutter_recovery_eas", "1B") == 150);
@@ -185,7 +185,7 @@ TEST_CASE("EAS without a known density is empty, not TAS", "[io][outcomes]") {
         Approx(100 * std::sqrt(isa(3000.0, UnitSystem::SI).density / 1.225)).epsilon(1e-6));
 }
 
-TEST_CASE("the result file stores the tables with units; the reader keeps design tables",
+TEST_CASE("the result file stores the tables with units, the reader keeps design tables",
           "[io][outcomes]") {
   const auto dir = temp_dir("outcome_h5");
   const auto path = (dir / "out.h5").string();
@@ -242,7 +242,7 @@ TEST_CASE("CSV: plain header, shortest numbers, empty for none, quoted texts", "
   CHECK(json["columns"][0]["name"] == "case_index");
 }
 
-TEST_CASE("--where: comparisons, and/or/not, missing(); errors give the position", "[io][outcomes]") {
+TEST_CASE("filter expressions (--where): comparisons, and or not, missing, errors give the position", "[io][outcomes]") {
   const auto all_m = outcome_tables(outcome_file());
   const OutcomeTable& m = table(all_m, "modes");
   const auto rows = [&](const std::string& e) { return filter_rows(m, e).rows(); };
@@ -276,7 +276,7 @@ TEST_CASE("--where: comparisons, and/or/not, missing(); errors give the position
   CHECK_THAT(error_of("mode > 3"), Catch::Contains("a text compares with"));
 }
 
-TEST_CASE("design tables of shards merge by task; completeness from the tasks table",
+TEST_CASE("design tables of shards merge by task, completeness from the tasks table",
           "[io][outcomes]") {
   using K = TableColumn::Kind;
   const auto tasks = [](std::vector<double> numbers) {
