@@ -292,6 +292,12 @@ class TableBuilder {
  public:
   TableBuilder(std::string name, std::vector<Declared> columns) : declared_(std::move(columns)) {
     table_.name = std::move(name);
+    // A swept key named like an outcome column (no config key is today) keeps both columns.
+    std::set<std::string> fixed;
+    for (const auto& d : declared_)
+      if (!d.parameter) fixed.insert(d.name);
+    for (auto& d : declared_)
+      if (d.parameter && fixed.count(d.name)) d.name = "swept:" + d.name;
     for (const auto& d : declared_)
       table_.columns.push_back({d.name, "", d.parameter ? Kind::Text : d.kind, {}, {}});
   }
