@@ -286,3 +286,31 @@ TEST_CASE("ccflutter table: text, CSV, JSON, bad options exit 2 and say why", "[
   CHECK(r.exit_code == 2);
   fs::remove_all(dir);
 }
+
+TEST_CASE("the Goland envelope's sea-level point is the single case's flutter speed",
+          "[design][envelope]") {
+  const auto dir = temp_dir("design_envelope");
+  const std::string single = (dir / "goland.h5").string(), env = (dir / "env.h5").string();
+  REQUIRE(run_cli("run configs/goland.yaml -q --no-cache -o " + single).exit_code == 0);
+  const std::string study = write(dir / "env.yaml", "study: env\nbase: " + std::string(CCFLUTTER_SOURCE_DIR) +
+                                                        "/configs/goland.yaml" + R"(
+set: {flight.density: null, flight.velocity: {start: 100, stop: 280, num: 181}}
+sweep:
+  product: {flight.altitude: [0, 10000]}
+)");
+  REQUIRE(run_cli("run " + study + " -q --no-cache -o " + env).exit_code == 0);
+  const auto one = io::read_result_file(single);
+  const auto f = io::read_result_file(env);
+  const double v1 = io::case_outcome(one.cases.at(0), "first_flutter_tas", "");
+  REQUIRE(f.cases.size() == 2);
+  const double v0 = io::case_outcome(f.cases[0], "first_flutter_tas", "");
+  // ISA sea level is 1.2249991 kg/m^3, the config's 1.225: 7e-7 apart in density
+  CHECK(v0 == Approx(v1).epsilon(1e-7));
+  CHECK(io::case_outcome(f.cases[0], "first_flutter_eas", "") == v0);  // EAS = TAS at ISA 0
+  const double tas = io::case_outcome(f.cases[1], "first_flutter_tas", "");
+  const double eas = io::case_outcome(f.cases[1], "first_flutter_eas", "");
+  CHECK(tas > v0);  // thinner air: a higher true airspeed ...
+  CHECK(eas < v0);  // ... and, for the Goland wing, a lower equivalent one
+  CHECK(eas == Approx(tas * std::sqrt(f.cases[1].conditions.density / f.cases[0].conditions.density)));
+  fs::remove_all(dir);
+}

@@ -26,8 +26,8 @@ namespace {
 const double kRhoSeaLevelUS = isa(0.0, UnitSystem::US).density;
 
 // Case 0: US, a quarter of the sea-level density (EAS = TAS / 2), three modes:
-//   1B flutters 100-300 and again from 500 to the end of the sweep; 2B diverges at 400;
-//   SP is stable. Case 1 failed.
+//   1B flutters 100-300 and again 500-800; 2B diverges at 400 and SP flutters at 900, both to the
+//   end of the sweep. Case 1 failed.
 ResultFile outcome_file() {
   ResultFile f;
   f.study_name = "outcomes";
@@ -48,6 +48,8 @@ ResultFile outcome_file() {
   r.crossings = {{"1B", CrossingKind::FlutterOnset, 500.0, 19.0, 0.45, -0.01, false},
                  {"2B", CrossingKind::DivergenceOnset, 400.0, 0.0, 0.36, 0.0, false},
                  {"1B", CrossingKind::FlutterOnset, 100.0, 18.5, 0.09, -0.01, false},
+                 {"1B", CrossingKind::FlutterRecovery, 800.0, 19.5, 0.72, -0.01, false},
+                 {"SP", CrossingKind::FlutterOnset, 900.0, 2.0, 0.81, -0.01, false},
                  {"1B", CrossingKind::FlutterRecovery, 300.0, 18.7, 0.27, -0.01, false}};
   r.min_damping = {{"SP", 0.3, 60.0, 0.0}, {"1B", -0.04, 200.0, 0.04}, {"2B", 0.02, 350.0, 0.0}};
   ResultCase b;
@@ -102,10 +104,11 @@ TEST_CASE("the modes table: first onset, last recovery, counts, EAS with the cas
   CHECK(num(m, "flutter_onset_mach", 1) == 0.09);
   CHECK(num(m, "flutter_onset_frequency", 1) == 18.5);
   CHECK(num(m, "flutter_onset_at_sweep_start", 1) == 0);
-  CHECK(num(m, "flutter_recovery_tas", 1) == 300);
-  CHECK(num(m, "flutter_recovery_eas", 1) == 150);
+  CHECK(num(m, "flutter_recovery_tas", 1) == 800);  // the last one
+  CHECK(num(m, "flutter_recovery_eas", 1) == 400);
+  CHECK(num(m, "flutter_recovery_frequency", 1) == 19.5);
   CHECK(num(m, "flutter_onsets", 1) == 2);
-  CHECK(num(m, "flutter_unstable_at_end", 1) == 1);
+  CHECK(num(m, "flutter_unstable_at_end", 1) == 0);
   CHECK(num(m, "min_damping", 1) == -0.04);
   CHECK(num(m, "min_damping_eas", 1) == 100);
   CHECK(num(m, "required_structural_damping", 1) == 0.04);
@@ -115,8 +118,12 @@ TEST_CASE("the modes table: first onset, last recovery, counts, EAS with the cas
   CHECK(num(m, "divergence_onset_eas", 2) == 200);
   CHECK(num(m, "divergence_onsets", 2) == 1);
   CHECK(num(m, "divergence_unstable_at_end", 2) == 1);
-  CHECK(std::isnan(num(m, "flutter_onset_tas", 0)));  // SP stable
-  CHECK(num(m, "flutter_onsets", 0) == 0);
+  CHECK(num(m, "flutter_onset_tas", 0) == 900);  // SP
+  CHECK(num(m, "flutter_onsets", 0) == 1);
+  CHECK(num(m, "flutter_unstable_at_end", 0) == 1);
+  CHECK(std::isnan(num(m, "flutter_recovery_tas", 0)));
+  CHECK(std::isnan(num(m, "flutter_onset_tas", 2)));  // 2B never flutters
+  CHECK(num(m, "flutter_onsets", 2) == 0);
   CHECK(col(m, "flutter_onset_tas").units == "ft/s");
   CHECK(col(m, "flutter_onset_mach").units == "1");
   CHECK(col(m, "flutter_onset_frequency").units == "rad/s");
@@ -151,22 +158,25 @@ TEST_CASE("the events table numbers the occurrences of each mode and kind by air
           "[io][outcomes]") {
   const auto all_e = outcome_tables(outcome_file());
   const OutcomeTable& e = table(all_e, "events");
-  REQUIRE(e.rows() == 4);
+  REQUIRE(e.rows() == 6);
   // by mode label order (SP, 1B, 2B), each by airspeed
-  CHECK(txt(e, "mode", 0) == "1B");
-  CHECK(num(e, "tas", 0) == 100);
-  CHECK(num(e, "occurrence", 0) == 1);
-  CHECK(txt(e, "kind", 1) == "flutter_recovery");
-  CHECK(num(e, "tas", 2) == 500);
-  CHECK(num(e, "occurrence", 2) == 2);
-  CHECK(num(e, "eas", 2) == 250);
-  CHECK(txt(e, "mode", 3) == "2B");
+  CHECK(txt(e, "mode", 0) == "SP");
+  CHECK(txt(e, "mode", 1) == "1B");
+  CHECK(num(e, "tas", 1) == 100);
+  CHECK(num(e, "occurrence", 1) == 1);
+  CHECK(txt(e, "kind", 2) == "flutter_recovery");
+  CHECK(num(e, "tas", 3) == 500);
+  CHECK(num(e, "occurrence", 3) == 2);
+  CHECK(num(e, "eas", 3) == 250);
+  CHECK(num(e, "tas", 4) == 800);
+  CHECK(num(e, "occurrence", 4) == 2);
+  CHECK(txt(e, "mode", 5) == "2B");
 }
 
 TEST_CASE("case_outcome gives what the tables show, unknown columns are errors", "[io][outcomes]") {
   const ResultFile f = outcome_file();
   CHECK(case_outcome(f.cases[0], "required_structural_damping", "1B") == 0.04);
-  CHECK(case_outcome(f.cases[0], "flutter_recovery_eas", "1B") == 150);
+  CHECK(case_outcome(f.cases[0], "flutter_recovery_eas", "1B") == 400);
   CHECK(std::isnan(case_outcome(f.cases[0], "flutter_onset_tas", "3T")));  // no such mode
   CHECK(std::isnan(case_outcome(f.cases[1], "flutter_onset_tas", "1B")));  // failed
   CHECK(case_outcome(f.cases[0], "first_instability_tas", "") == 100);
@@ -232,12 +242,12 @@ TEST_CASE("CSV: plain header, shortest numbers, empty for none, quoted texts", "
   const std::string csv = table_csv(m);
   const std::string header = csv.substr(0, csv.find('\n'));
   CHECK(header.rfind("case_index,case_id,status,unit_system,wing.sweep,label,structural_damping,mode,", 0) == 0);
-  CHECK_THAT(csv, Catch::Contains("\n0,a,ok,US,45,\"base, aft\",0.01,1B,18,100,50,0.09,18.5,0,300,150,"));
-  CHECK_THAT(csv, Catch::Contains("\n0,a,ok,US,45,\"base, aft\",0.01,SP,0,,,,,,"));
+  CHECK_THAT(csv, Catch::Contains("\n0,a,ok,US,45,\"base, aft\",0.01,1B,18,100,50,0.09,18.5,0,800,400,"));
+  CHECK_THAT(csv, Catch::Contains("\n0,a,ok,US,45,\"base, aft\",0.01,2B,60,,,,,,"));
   const auto json = nlohmann::json::parse(table_json(m, "outcomes"));
   CHECK(json["schema"] == "ccflutter-outcomes");
   CHECK(json["rows"][1]["flutter_onset_eas"] == 50.0);
-  CHECK(json["rows"][0]["flutter_onset_eas"].is_null());
+  CHECK(json["rows"][2]["flutter_onset_eas"].is_null());
   CHECK(json["rows"][1]["flutter_onsets"] == 2);
   CHECK(json["columns"][0]["name"] == "case_index");
 }
@@ -250,9 +260,10 @@ TEST_CASE("filter expressions (--where): comparisons, and or not, missing, error
   CHECK(rows("mode == '1B'") == 1);
   CHECK(rows("mode = \"2B\" or mode == 'SP'") == 2);
   CHECK(rows("required_structural_damping > 0.03 and wing.sweep >= 45") == 1);
-  CHECK(rows("not (flutter_onset_tas < 1e+3)") == 2);  // NaN compares false
+  CHECK(rows("not (flutter_onset_tas < 1e+3)") == 1);  // NaN compares false
   CHECK(rows("flutter_onset_tas != 100") == 2);       // ... and != true
-  CHECK(rows("missing(flutter_onset_tas)") == 2);
+  CHECK(rows("missing(flutter_onset_tas)") == 1);
+  CHECK(rows("flutter_onset_tas > 50 and flutter_onset_tas < 1000") == 2);
   CHECK(rows("`label` == 'base, aft' and divergence_onset_tas > -5") == 1);
   const auto error_of = [&](const std::string& e) {
     try {
