@@ -825,6 +825,9 @@ class Refine {
     std::stable_sort(task.order.begin(), task.order.end(), [&](std::size_t a, std::size_t b) {
       return task.points[a].x < task.points[b].x;
     });
+    if (task.order.size() < 2)  // e.g. the parameter swept in a zip with the other keys
+      task.message = fmt::format("one value of {} in this combination: nothing to refine",
+                                 spec_.parameter);
     const double span = task.points[task.order.back()].x - task.points[task.order.front()].x;
     task.tolerance = std::max(spec_.absolute_tolerance, spec_.tolerance * span);
     for (std::size_t k = 0; k + 1 < task.order.size(); ++k) {
