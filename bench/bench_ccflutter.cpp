@@ -61,9 +61,8 @@ void BM_EigenSolve(benchmark::State& state) {
 void BM_Tracking(benchmark::State& state) {
   // One assignment step of the eigen path (Hungarian on MAC and eigenvalue distance).
   const auto p = prepare(20, 2, stability::SolverKind::Reduced);
-  const auto neutral = stability::neutral_subspace(*p.model);
   const stability::RootLocus locus(*p.model, {300.0, 301.0});
-  const auto roots = stability::solve_roots(p.model->modal_system(302.0), 302.0, neutral);
+  const auto roots = locus.roots(302.0);
   const stability::ModeTracker tracker(p.definition.tracking, 19.0);
   for (auto _ : state)
     benchmark::DoNotOptimize(tracker.match(roots, 302.0, locus.states()[1], &locus.states()[0]));
@@ -73,10 +72,9 @@ void BM_NewtonRoot(benchmark::State& state) {
   // One tracked root continued on the rational form T(p) z = 0 (the fast path, per mode).
   const auto p = prepare(20, 2, stability::SolverKind::Reduced);
   const stability::RootLocus locus(*p.model, {300.0, 301.0});
-  const auto form = *stability::rational_form(p.model->modal_system(302.0));
+  const auto form = locus.form(302.0);
   const auto& root = locus.states()[1].roots[1];
-  for (auto _ : state)
-    benchmark::DoNotOptimize(stability::newton_root(form, root.p, root.z, false, 10.0));
+  for (auto _ : state) benchmark::DoNotOptimize(stability::newton_root(form, root.p, root.z));
 }
 
 void BM_PerAirspeed(benchmark::State& state) {

@@ -61,9 +61,14 @@ class Progress {
     if (quiet_) return;
     if (verbose_ || r.status != stability::CaseStatus::Ok) {
       clear_line();
-      std::cerr << fmt::format("case {} {}: {} in {:.2f} s{}\n", p.index, p.id,
+      std::cerr << fmt::format("case {} {}: {} in {:.2f} s{}{}\n", p.index, p.id,
                                stability::to_string(r.status), seconds,
-                               r.message.empty() ? "" : " (" + r.message + ")");
+                               r.message.empty() ? "" : " (" + r.message + ")",
+                               r.status == stability::CaseStatus::Ok && verbose_
+                                   ? fmt::format(" [{} knots, {} eigen solves, {} eigen steps]",
+                                                 r.solver.knots, r.solver.eigen_solves,
+                                                 r.solver.eigen_steps)
+                                   : "");
     }
     const auto now = std::chrono::steady_clock::now();
     if (tty_ || std::chrono::duration<double>(now - last_).count() >= 5.0 || done_ == to_run_) {

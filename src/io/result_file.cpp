@@ -140,6 +140,18 @@ Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> from_row_major(const Datas
 
 void set_units(const Dataset& d, const std::string& units) { d.write_attribute("units", units); }
 
+// How the roots were computed (stability::SolverCounts): case attributes solver_*.
+using Count = int stability::SolverCounts::*;
+const std::pair<const char*, Count> kSolverCounts[] = {
+    {"solver_knots", &stability::SolverCounts::knots},
+    {"solver_start_steps", &stability::SolverCounts::start_steps},
+    {"solver_rejected_steps", &stability::SolverCounts::rejected_steps},
+    {"solver_eigen_steps", &stability::SolverCounts::eigen_steps},
+    {"solver_eigen_solves", &stability::SolverCounts::eigen_solves},
+    {"solver_newton_solves", &stability::SolverCounts::newton_solves},
+    {"solver_event_evaluations", &stability::SolverCounts::event_evaluations},
+    {"solver_transitions", &stability::SolverCounts::transitions}};
+
 void write_case_attributes(const Group& g, const ResultCase& c) {
   g.write_attribute("id", c.id);
   g.write_attribute("index", c.index);
@@ -147,6 +159,7 @@ void write_case_attributes(const Group& g, const ResultCase& c) {
   g.write_attribute("status", stability::to_string(c.result.status));
   g.write_attribute("message", c.result.message);
   g.write_attribute("units", to_string(c.result.units));
+  for (const auto& [name, count] : kSolverCounts) g.write_attribute(name, c.result.solver.*count);
 }
 
 // The curves against airspeed; velocity is the dimension scale of their first dimension.
@@ -295,6 +308,8 @@ void read_case_attributes(const Group& g, ResultCase& c) {
   const std::string units = g.read_string_attribute("units");
   if (units != "US" && units != "SI") g.fail("unknown units '" + units + "'");
   r.units = units == "US" ? UnitSystem::US : UnitSystem::SI;
+  for (const auto& [name, count] : kSolverCounts)  // files before the counts have none
+    if (g.has_attribute(name)) r.solver.*count = static_cast<int>(g.read_int_attribute(name));
 }
 
 ResultCase read_case_group(const Group& g) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "ccflutter/core/error.hpp"
 #include "ccflutter/stability/crossings.hpp"
@@ -79,9 +80,22 @@ CaseResult analyse_case(const CaseDefinition& c, std::shared_ptr<const Structura
     const AeroelasticModel model(c, std::move(structure));
     const RootLocus locus(model, c.flight.velocities);
     fill_locus(locus, c.flight.speed_of_sound, r);
-    r.crossings = find_crossings(locus, c.structural_damping, c.flight.speed_of_sound);
-    r.min_damping = find_min_damping(locus);
+    CaseEvents events = find_events(locus, c.structural_damping, c.flight.speed_of_sound);
+    if (!events.failures.empty())
+      throw NumericalError("consistency check failed: " + fmt::format("{}", fmt::join(events.failures, "; ")));
+    r.crossings = std::move(events.crossings);
+    r.min_damping = std::move(events.min_damping);
     add_notes(locus, r);
+    r.notes.insert(r.notes.end(), events.notes.begin(), events.notes.end());
+    const ContinuationCounts all = locus.counts(), start = locus.start_counts();
+    r.solver.knots = static_cast<int>(locus.knots().size());
+    r.solver.start_steps = start.knots;
+    r.solver.rejected_steps = all.rejected;
+    r.solver.eigen_steps = all.eigen_steps;
+    r.solver.eigen_solves = all.eigen_solves;
+    r.solver.newton_solves = all.newton_solves;
+    r.solver.event_evaluations = events.evaluations;
+    r.solver.transitions = all.transitions;
   } catch (const std::exception& e) {
     r = CaseResult{};
     r.units = c.units;

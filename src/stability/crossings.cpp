@@ -2,269 +2,436 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
+#include <limits>
+
+#include <fmt/format.h>
 
 namespace ccflutter::stability {
 
 namespace {
 
-bool is_real(std::complex<double> p) { return p.imag() == 0.0; }
+constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
+/// Slope standing for +-infinity at a square-root end (a split): finite, so that brackets of
+/// the slope keep their sign.
+constexpr double kSteep = 1e300;
 
-/// Illinois (modified regula falsi) on [a, b] with g(a), g(b) of opposite signs.
-double refine_root(const std::function<double(double)>& g, double a, double b, double ga, double gb) {
-  for (int it = 0; it < 100 && std::abs(b - a) > kCrossingTolerance * std::abs(b) * 0.5; ++it) {
-    double x = b - gb * (b - a) / (gb - ga);
-    if (!(x > std::min(a, b) && x < std::max(a, b))) x = 0.5 * (a + b);
-    const double gx = g(x);
-    if (gx == 0) return x;
-    if ((gx > 0) == (gb > 0)) {
-      b = x;
-      gb = gx;
-      ga *= 0.5;
-    } else {
-      a = b;
-      ga = gb;
-      b = x;
-      gb = gx;
-    }
-  }
-  return 0.5 * (a + b);
+bool is_below(double f) { return f < 0.0; }
+
+int slope_sign(double df) {
+  if (std::isnan(df)) return 0;
+  return df > 0 ? 1 : (df < 0 ? -1 : 0);
 }
 
-/// Split point of an interval whose ends differ in realness, by bisection on is_real.
-double find_split(const std::function<std::complex<double>(double)>& p, double a, double b) {
-  const bool real_a = is_real(p(a));
-  while (std::abs(b - a) > kCrossingTolerance * std::abs(b) * 0.5) {
-    const double m = 0.5 * (a + b);
-    if (is_real(p(m)) == real_a) a = m;
-    else b = m;
-  }
-  return 0.5 * (a + b);
-}
-
-/// Flutter crossings of one tracked mode: its oscillatory root through zeta = -zeta_s.
-struct FlutterCrossings {
-  const RootLocus& locus;
-  int mode;
-  double zeta_s;
-  double speed_of_sound;
-  std::vector<Crossing>& out;
-
-  std::complex<double> p(double v) const { return locus.at(mode, v).p; }
-  bool below(std::complex<double> q) const { return damping_ratio(q) < -zeta_s; }
-
-  void add(double v, std::complex<double> root, bool onset, bool at_start) const {
-    Crossing c;
-    c.mode = locus.labels()[mode];
-    c.kind = onset ? CrossingKind::FlutterOnset : CrossingKind::FlutterRecovery;
-    c.velocity = v;
-    c.frequency = std::abs(root.imag());
-    c.mach = v / speed_of_sound;
-    c.damping_threshold = 0.0 - zeta_s;  // +0 for zeta_s = 0
-    c.at_sweep_start = at_start;
-    out.push_back(c);
-  }
-
-  /// [a, b] with the root oscillatory at both ends.
-  void refine(double a, double b, std::complex<double> pa, std::complex<double> pb) const {
-    if (below(pa) == below(pb)) return;
-    const auto g = [this](double v) { return damping_ratio(p(v)) + zeta_s; };
-    const double v = refine_root(g, a, b, damping_ratio(pa) + zeta_s, damping_ratio(pb) + zeta_s);
-    add(v, p(v), below(pb), false);
-  }
-
-  void interval(double a, double b, std::complex<double> pa, std::complex<double> pb) const {
-    if (is_real(pa) && is_real(pb)) return;  // a real root: divergence-type, found globally
-    if (!is_real(pa) && !is_real(pb)) return refine(a, b, pa, pb);
-    // The pair splits (or merges) inside: only the oscillatory side can cross the threshold.
-    const double s = find_split([this](double v) { return p(v); }, a, b);
-    const double eps = kCrossingTolerance * s;
-    if (!is_real(pa)) refine(a, s - eps, pa, p(s - eps));
-    else refine(s + eps, b, p(s + eps), pb);
-  }
-};
-
-int positive_real_count(const RootSet& roots) {
-  int count = 0;
-  for (const auto& c : roots.candidates) count += c.is_real() && c.p.real() > 0;
-  return count;
-}
-
-/// The tracked mode whose reported root or split partner is this real root at airspeed v; -1 for
-/// a root of an untracked (aerodynamic-lag) branch.
-int owner(const RootLocus& locus, double v, const Candidate& root) {
-  const double tolerance = 1e-6 * std::max(1.0, std::abs(root.p));
-  for (int j = 0; j < locus.tracked_modes(); ++j) {
-    const TrackedRoot r = locus.at(j, v);
-    if ((is_real(r.p) && std::abs(r.p - root.p) < tolerance) ||
-        (r.has_partner && std::abs(r.partner - root.p) < tolerance))
-      return j;
-  }
-  return -1;
-}
-
-/// An untracked branch is named after the retained mode that dominates its modal part (rigid
-/// coordinates belong to the short period).
-std::string dominant_label(const RootLocus& locus, const Candidate& root) {
-  Eigen::Index i = 0;
-  root.z.cwiseAbs().maxCoeff(&i);
-  const bool aircraft = locus.labels().front() == "SP";
-  // Tracked labels are [SP, elastic...] for an aircraft (coordinates PL, PT, elastic...).
-  return locus.labels()[aircraft ? std::max<Eigen::Index>(0, i - 1) : i];
-}
-
-const Candidate& nearest_zero_real(const RootSet& roots) {
-  const Candidate* best = nullptr;
-  for (const auto& c : roots.candidates)
-    if (c.is_real() && (!best || std::abs(c.p) < std::abs(best->p))) best = &c;
-  return *best;
-}
-
-bool right_half_plane(std::complex<double> p) { return p.real() > 0; }
-
-/// Divergence-type crossings: a real root of any branch through zero (aerodynamic-lag branches
-/// included: a section's static divergence appears on one), located by the sign of the rational
-/// form at p = 0 (zero_crossing_sign), bisected to 1e-6. A tracked mode reports the crossing
-/// only when its own (less stable) root changes side: when its split partner crosses while the
-/// reported root stays unstable, the mode's stability has not changed.
-void divergence_crossings(const RootLocus& locus, double speed_of_sound, std::vector<Crossing>& out) {
-  const auto& v = locus.velocities();
-  const auto add = [&](double at, const std::string& mode, bool onset, bool at_start) {
-    Crossing c;
-    c.mode = mode;
-    c.kind = onset ? CrossingKind::DivergenceOnset : CrossingKind::DivergenceRecovery;
-    c.velocity = at;
-    c.frequency = 0.0;
-    c.mach = at / speed_of_sound;
-    c.damping_threshold = 0.0;
-    c.at_sweep_start = at_start;
-    out.push_back(c);
-  };
-  // At the start: every tracked mode that is a real unstable root, and untracked ones, once each.
-  std::vector<std::string> started;
-  const auto once = [&](const std::string& mode) {
-    if (std::find(started.begin(), started.end(), mode) != started.end()) return;
-    started.push_back(mode);
-    add(v.front(), mode, true, true);
-  };
-  for (const auto& c : locus.roots(v.front()).candidates)
-    if (c.is_real() && c.p.real() > 0) {
-      const int j = owner(locus, v.front(), c);
-      once(j >= 0 ? locus.labels()[j] : dominant_label(locus, c));
-    }
-  for (std::size_t k = 0; k + 1 < v.size(); ++k) {
-    const bool before = locus.zero_crossing_sign_at(k);
-    if (locus.zero_crossing_sign_at(k + 1) == before) continue;
-    double a = v[k], b = v[k + 1];
-    while (b - a > kCrossingTolerance * b * 0.5) {
-      const double m = 0.5 * (a + b);
-      if (locus.zero_crossing_sign(m) == before) a = m;
-      else b = m;
-    }
-    const RootSet left = locus.roots(a), right = locus.roots(b);
-    const double at = 0.5 * (a + b);
-    const Candidate& root = nearest_zero_real(right);
-    const int j = owner(locus, b, root);
-    if (j < 0) {
-      // Onset when the root moves into the right half plane: more positive real roots after.
-      add(at, dominant_label(locus, root), positive_real_count(right) > positive_real_count(left),
-          false);
-      continue;
-    }
-    const bool was = right_half_plane(locus.at(j, a).p), is = right_half_plane(locus.at(j, b).p);
-    if (was != is) add(at, locus.labels()[j], is, false);
-  }
-}
+bool usable_slope(double df) { return std::isfinite(df) && std::abs(df) < 1e100; }
 
 }  // namespace
 
-std::vector<Crossing> find_crossings(const RootLocus& locus, double structural_damping,
-                                     double speed_of_sound) {
-  std::vector<Crossing> out;
-  const auto& v = locus.velocities();
-  const auto& states = locus.states();
-  for (int j = 0; j < locus.tracked_modes(); ++j) {
-    const FlutterCrossings m{locus, j, structural_damping, speed_of_sound, out};
-    const std::complex<double> p0 = states[0].roots[j].p;
-    if (!is_real(p0) && m.below(p0)) m.add(v[0], p0, true, true);
-    for (std::size_t k = 0; k + 1 < v.size(); ++k)
-      m.interval(v[k], v[k + 1], states[k].roots[j].p, states[k + 1].roots[j].p);
+EventScan scan_events(const std::vector<Sample>& knots, const ScalarFunction& f, double xtol,
+                      bool least_wanted) {
+  EventScan out;
+  if (knots.empty()) return out;
+  const ScalarFunction counted = [&](double x) {
+    ++out.evaluations;
+    Sample s = f(x);
+    s.x = x;
+    return s;
+  };
+  const ScalarFunction slope = [&](double x) {
+    const Sample s = counted(x);
+    return Sample{x, s.df, kUnknown, s.ok && std::isfinite(s.df)};
+  };
+  const auto clipped_slope = [](const Sample& s) {
+    return Sample{s.x, std::clamp(s.df, -kSteep, kSteep), kUnknown, true};
+  };
+  const auto fail = [&](const std::string& why) {
+    if (out.consistent) out.inconsistency = why;
+    out.consistent = false;
+  };
+  // 1. Samples: the knots and the stationary points of the cubic model of each interval; the
+  // brackets of the extrema: where the slope changes sign between consecutive samples.
+  struct Bracket {
+    Sample u, w;
+    bool minimum;
+    double bound;  ///< rough bound of the extreme value (below a minimum, above a maximum)
+  };
+  std::vector<Sample> points;
+  std::vector<Bracket> brackets;
+  for (std::size_t k = 0; k + 1 < knots.size(); ++k) {
+    const Sample& A = knots[k];
+    const Sample& B = knots[k + 1];
+    std::vector<Sample> probe{A};
+    if (usable_slope(A.df) && usable_slope(B.df)) {
+      const Hermite model{A.x, B.x, A.f, B.f, A.df, B.df};
+      for (double x : model.stationary_points()) {
+        const Sample s = counted(x);
+        if (s.ok) probe.push_back(s);
+      }
+    }
+    probe.push_back(B);
+    for (std::size_t i = 0; i + 1 < probe.size(); ++i) {
+      const Sample& u = probe[i];
+      const Sample& w = probe[i + 1];
+      points.push_back(u);
+      const int su = slope_sign(u.df), sw = slope_sign(w.df);
+      if (su == 0 || sw == 0 || su == sw) continue;
+      const double steepest = std::max(std::abs(clipped_slope(u).f), std::abs(clipped_slope(w).f));
+      const double reach = 0.5 * (w.x - u.x) * steepest;
+      const bool minimum = su < 0;
+      brackets.push_back({u, w, minimum,
+                          minimum ? std::min(u.f, w.f) - reach : std::max(u.f, w.f) + reach});
+    }
   }
-  divergence_crossings(locus, speed_of_sound, out);
+  points.push_back(knots.back());
+  // 2. Refine an extremum where it may change the sign pattern (a minimum between samples not
+  // below zero, a maximum between samples below), or may be the least value when wanted.
+  double least = points.front().f;
+  for (const Sample& p : points) least = std::min(least, p.f);
+  std::vector<const Bracket*> order;
+  for (const Bracket& b : brackets) order.push_back(&b);
+  std::sort(order.begin(), order.end(), [](const Bracket* a, const Bracket* b) { return a->bound < b->bound; });
+  for (const Bracket* b : order) {
+    const bool sign_matters = b->minimum ? (!is_below(b->u.f) && !is_below(b->w.f) && is_below(b->bound))
+                                         : (is_below(b->u.f) && is_below(b->w.f) && !is_below(b->bound));
+    const bool least_matters = least_wanted && b->minimum && b->bound < least;
+    if (!sign_matters && !least_matters) continue;
+    const ScalarZero z = find_zero(slope, clipped_slope(b->u), clipped_slope(b->w), xtol);
+    Sample e = counted(z.x);
+    if (!e.ok) {
+      fail(fmt::format("the function could not be evaluated at its extremum near {}", z.x));
+      continue;
+    }
+    out.extrema.push_back({e, b->minimum, z.status});
+    points.push_back(e);
+    least = std::min(least, e.f);
+  }
+  std::stable_sort(points.begin(), points.end(), [](const Sample& a, const Sample& b) { return a.x < b.x; });
+  // 3. Zeros: every sign change between consecutive samples ("below" is f < 0).
+  out.least = points.front();
+  bool state = is_below(points.front().f);
+  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
+    const Sample& u = points[i];
+    const Sample& w = points[i + 1];
+    if (u.f < out.least.f) out.least = u;
+    if (is_below(u.f) == is_below(w.f)) continue;
+    const ScalarZero z = find_zero(counted, u, w, xtol);
+    if (z.status == Convergence::NoBracket || z.status == Convergence::NotFinite)
+      fail(fmt::format("no crossing found between {} and {}", u.x, w.x));
+    out.zeros.push_back({z.x, is_below(w.f), z.status});
+    state = !state;
+    if (state != is_below(w.f))
+      fail(fmt::format("f({}) = {:.6g} does not match the crossings found before it", w.x, w.f));
+  }
+  if (points.back().f < out.least.f) out.least = points.back();
+  // 4. Independent check: between consecutive zeros f has the sign the zeros say it has.
+  for (std::size_t i = 0; i + 1 < out.zeros.size(); ++i) {
+    const double a = out.zeros[i].x, b = out.zeros[i + 1].x;
+    if (!(b - a > 4 * xtol)) continue;
+    const Sample mid = counted(0.5 * (a + b));
+    if (mid.ok && mid.f != 0.0 && is_below(mid.f) != out.zeros[i].falling)
+      fail(fmt::format("f = {:.6g} at {} between the crossings at {} and {}", mid.f, mid.x, a, b));
+  }
+  std::sort(out.extrema.begin(), out.extrema.end(),
+            [](const EventScan::Extremum& a, const EventScan::Extremum& b) { return a.at.x < b.at.x; });
   return out;
 }
 
 namespace {
 
-/// Golden-section refinement of a damping minimum on [a, b] (unimodal near the grid minimum).
-std::pair<double, double> refine_minimum(const std::function<double(double)>& zeta, double a,
-                                         double b) {
-  const double r = 0.5 * (std::sqrt(5.0) - 1.0);
-  double c = b - r * (b - a), d = a + r * (b - a);
-  double fc = zeta(c), fd = zeta(d);
-  while (std::abs(b - a) > 1e-5 * std::abs(b)) {
-    if (fc < fd) {
-      b = d;
-      d = c;
-      fd = fc;
-      c = b - r * (b - a);
-      fc = zeta(c);
-    } else {
-      a = c;
-      c = d;
-      fc = fd;
-      d = a + r * (b - a);
-      fd = zeta(d);
-    }
-  }
-  return fc < fd ? std::pair{c, fc} : std::pair{d, fd};
+/// Damping ratio and its slope from a root and dp/dV: zeta = -sigma / |p|,
+/// dzeta = -omega (omega dsigma - sigma domega) / |p|^3.
+Sample damping_sample(double v, const TrackedRoot& r, double zeta_s) {
+  const double sigma = r.p.real(), omega = r.p.imag(), radius = std::abs(r.p);
+  Sample s;
+  s.x = v;
+  s.f = damping_ratio(r.p) + zeta_s;
+  s.df = r.has_derivative
+             ? -omega * (omega * r.dp.real() - sigma * r.dp.imag()) / (radius * radius * radius)
+             : kUnknown;
+  s.ok = r.kind() == RootKind::Oscillatory;
+  return s;
 }
 
-/// Least damping of the oscillatory grid points, refined between neighbours when the minimum is
-/// interior and its neighbours are oscillatory too. NaN when the mode is never oscillatory.
-std::pair<double, double> least_oscillatory_damping(const RootLocus& locus, int j) {
-  const auto& v = locus.velocities();
-  const auto& s = locus.states();
-  int best = -1;
-  for (std::size_t k = 0; k < v.size(); ++k)
-    if (!is_real(s[k].roots[j].p) &&
-        (best < 0 || damping_ratio(s[k].roots[j].p) < damping_ratio(s[best].roots[j].p)))
-      best = static_cast<int>(k);
-  if (best < 0) return {std::nan(""), std::nan("")};
-  const double zeta_best = damping_ratio(s[best].roots[j].p);
-  const bool interior = best > 0 && best + 1 < static_cast<int>(v.size());
-  if (!interior || is_real(s[best - 1].roots[j].p) || is_real(s[best + 1].roots[j].p))
-    return {v[best], zeta_best};
-  const auto zeta = [&](double x) {
-    const auto p = locus.at(j, x).p;
-    return is_real(p) ? 1.0 : damping_ratio(p);  // stay on the oscillatory branch
-  };
-  const auto [vmin, zmin] = refine_minimum(zeta, v[best - 1], v[best + 1]);
-  return zmin < zeta_best ? std::pair{vmin, zmin} : std::pair{v[best], zeta_best};
+Sample real_sample(double v, const TrackedRoot& r, double scale) {
+  Sample s;
+  s.x = v;
+  s.f = r.p.real() / scale;
+  s.df = r.has_derivative ? r.dp.real() / scale : kUnknown;
+  s.ok = r.kind() != RootKind::Oscillatory;
+  return s;
 }
+
+/// A run of knot intervals where a mode is of one class (oscillatory or real), cut at splits.
+struct Segment {
+  bool oscillatory;
+  std::vector<Sample> samples;   ///< knots and split points
+  bool starts_at_sweep = false;  ///< begins at the first airspeed
+};
+
+/// Which crossing a zero of the event function is.
+CrossingKind kind_of(bool oscillatory, bool falling) {
+  if (oscillatory) return falling ? CrossingKind::FlutterOnset : CrossingKind::FlutterRecovery;
+  return falling ? CrossingKind::DivergenceRecovery : CrossingKind::DivergenceOnset;
+}
+
+Crossing make_crossing(const std::string& mode, CrossingKind kind, double v, double frequency,
+                       double speed_of_sound, double threshold, bool at_start) {
+  Crossing c;
+  c.mode = mode;
+  c.kind = kind;
+  c.velocity = v;
+  c.frequency = frequency;
+  c.mach = v / speed_of_sound;
+  c.damping_threshold = threshold;
+  c.at_sweep_start = at_start;
+  return c;
+}
+
+/// An untracked branch is named after the retained mode that dominates its vector (rigid
+/// coordinates belong to the short period).
+std::string dominant_label(const RootLocus& locus, const Eigen::VectorXcd& z) {
+  Eigen::Index i = 0;
+  z.cwiseAbs().maxCoeff(&i);
+  // Tracked labels are [SP, elastic...] for an aircraft (coordinates PL, PT, elastic...).
+  return locus.labels()[locus.aircraft() ? std::max<Eigen::Index>(0, i - 1) : i];
+}
+
+struct ModeEvents {
+  std::vector<Crossing> flutter, divergence_start, divergence;
+  std::pair<double, double> oscillatory_min{kUnknown, kUnknown};  // (velocity, zeta)
+  std::pair<double, double> first_unstable_real{kUnknown, kUnknown};
+  std::vector<std::pair<std::size_t, int>> real_zeros_per_interval;  // (knot interval, count)
+};
+
+class EventFinder {
+ public:
+  EventFinder(const RootLocus& locus, double zeta_s, double speed_of_sound, CaseEvents& out)
+      : locus_(locus), knots_(locus.knots()), zeta_s_(zeta_s), a_(speed_of_sound), out_(out) {
+    const double vmax = std::max(std::abs(knots_.front().t), std::abs(knots_.back().t));
+    xtol_ = kCrossingTolerance * vmax;
+  }
+
+  void run() {
+    const int m = locus_.tracked_modes();
+    std::vector<ModeEvents> events(m);
+    std::vector<std::vector<int>> real_zeros(m, std::vector<int>(knots_.size(), 0));
+    for (int j = 0; j < m; ++j) mode_events(j, events[j], real_zeros[j]);
+    // Divergence of untracked branches.
+    std::vector<std::string> started;
+    for (const auto& e : events)
+      for (const auto& c : e.divergence_start) started.push_back(c.mode);
+    std::vector<Crossing> untracked_start, untracked;
+    start_untracked(started, untracked_start);
+    for (std::size_t k = 0; k + 1 < knots_.size(); ++k) {
+      int explained = 0;
+      for (int j = 0; j < m; ++j) explained += real_zeros[j][k] + partner_sign_changes(k, j);
+      const bool flipped = knots_[k].parity != knots_[k + 1].parity;
+      if (flipped != (explained % 2 == 1)) untracked_crossing(k, untracked);
+    }
+    // Output order: flutter by mode, then divergence at the sweep start, then the rest by V.
+    for (auto& e : events) out_.crossings.insert(out_.crossings.end(), e.flutter.begin(), e.flutter.end());
+    std::vector<Crossing> interior;
+    for (auto& e : events) {
+      out_.crossings.insert(out_.crossings.end(), e.divergence_start.begin(), e.divergence_start.end());
+      interior.insert(interior.end(), e.divergence.begin(), e.divergence.end());
+    }
+    out_.crossings.insert(out_.crossings.end(), untracked_start.begin(), untracked_start.end());
+    interior.insert(interior.end(), untracked.begin(), untracked.end());
+    std::stable_sort(interior.begin(), interior.end(),
+                     [](const Crossing& a, const Crossing& b) { return a.velocity < b.velocity; });
+    out_.crossings.insert(out_.crossings.end(), interior.begin(), interior.end());
+    for (int j = 0; j < m; ++j) out_.min_damping.push_back(min_damping(j, events[j]));
+  }
+
+ private:
+  const std::string& label(int j) const { return locus_.labels()[j]; }
+
+  /// The mode's root at v inside its knot interval, with slope.
+  std::optional<TrackedRoot> root_at(int j, double v) const {
+    const std::size_t k = locus_.interval(v);
+    return locus_.at(k, j, v, true);
+  }
+
+  std::vector<Segment> segments(int j) {
+    std::vector<Segment> out;
+    const double scale = locus_.scale();
+    const auto sample = [&](double v, const TrackedRoot& r, bool osc) {
+      return osc ? damping_sample(v, r, zeta_s_) : real_sample(v, r, scale);
+    };
+    const auto osc = [&](std::size_t k) { return knots_[k].roots[j].kind() == RootKind::Oscillatory; };
+    out.push_back({osc(0), {sample(knots_[0].t, knots_[0].roots[j], osc(0))}, true});
+    for (std::size_t k = 0; k + 1 < knots_.size(); ++k) {
+      const bool a = osc(k), b = osc(k + 1);
+      if (a != b) {
+        double m = 0.0;
+        auto at = locus_.transition(k, j, &m);
+        if (!at) {
+          out_.failures.push_back(fmt::format(
+              "mode {}: the point where its pair {} between V = {} and {} could not be located",
+              label(j), a ? "splits into two real roots" : "joins into a complex pair", knots_[k].t,
+              knots_[k + 1].t));
+          at = 0.5 * (knots_[k].t + knots_[k + 1].t);
+        }
+        // Limits at the split: zeta -> -sign(m), the real root -> m, slopes infinite.
+        // A split (a oscillatory): zeta runs into its limit, the larger real root leaves m
+        // upwards; a join: the real root runs down into m, zeta leaves its limit.
+        const double zeta = m > 0 ? -1.0 : (m < 0 ? 1.0 : 0.0);
+        const double towards = zeta > 0 ? kSteep : -kSteep;  // slope of zeta approaching it
+        const Sample osc_limit{*at, zeta + zeta_s_, a ? towards : -towards};
+        const Sample real_limit{*at, m / scale, a ? kSteep : -kSteep};
+        out.back().samples.push_back(a ? osc_limit : real_limit);
+        out.push_back({b, {b ? osc_limit : real_limit}, false});
+      }
+      out.back().samples.push_back(sample(knots_[k + 1].t, knots_[k + 1].roots[j], b));
+    }
+    return out;
+  }
+
+  void note_status(int j, const char* what, double v, Convergence status) {
+    if (status == Convergence::Converged) return;
+    out_.notes.push_back(fmt::format("mode {}: the {} near V = {:.7g} was not refined to {:g}: {}",
+                                     label(j), what, v, kCrossingTolerance, to_string(status)));
+  }
+
+  void mode_events(int j, ModeEvents& e, std::vector<int>& real_zeros) {
+    const double scale = locus_.scale();
+    for (const Segment& seg : segments(j)) {
+      const bool osc = seg.oscillatory;
+      const ScalarFunction f = [&](double v) {
+        const auto r = root_at(j, v);
+        if (!r) return Sample{v, kUnknown, kUnknown, false};
+        return osc ? damping_sample(v, *r, zeta_s_) : real_sample(v, *r, scale);
+      };
+      const EventScan scan = scan_events(seg.samples, f, xtol_, osc);
+      out_.evaluations += scan.evaluations;
+      if (!scan.consistent)
+        out_.failures.push_back(fmt::format("mode {}: the {} crossings found are inconsistent: {}",
+                                            label(j), osc ? "flutter" : "divergence",
+                                            scan.inconsistency));
+      for (const auto& x : scan.extrema) note_status(j, x.minimum ? "minimum" : "maximum", x.at.x, x.status);
+      const Sample& first = seg.samples.front();
+      if (osc) {
+        if (seg.starts_at_sweep && is_below(first.f))
+          e.flutter.push_back(make_crossing(label(j), CrossingKind::FlutterOnset, first.x,
+                                            std::abs(knots_[0].roots[j].p.imag()), a_, 0.0 - zeta_s_,
+                                            true));
+        for (const auto& z : scan.zeros) {
+          note_status(j, "flutter crossing", z.x, z.status);
+          const auto r = root_at(j, z.x);
+          e.flutter.push_back(make_crossing(label(j), kind_of(true, z.falling), z.x,
+                                            r ? std::abs(r->p.imag()) : kUnknown, a_, 0.0 - zeta_s_,
+                                            false));
+        }
+        const double zeta = scan.least.f - zeta_s_;
+        if (std::isnan(e.oscillatory_min.second) || zeta < e.oscillatory_min.second)
+          e.oscillatory_min = {scan.least.x, zeta};
+      } else {
+        if (seg.starts_at_sweep && first.f > 0)
+          e.divergence_start.push_back(
+              make_crossing(label(j), CrossingKind::DivergenceOnset, first.x, 0.0, a_, 0.0, true));
+        double unstable = first.f > 0 ? first.x : kUnknown;
+        for (const auto& z : scan.zeros) {
+          note_status(j, "divergence crossing", z.x, z.status);
+          e.divergence.push_back(
+              make_crossing(label(j), kind_of(false, z.falling), z.x, 0.0, a_, 0.0, false));
+          if (std::isnan(unstable) && !z.falling) unstable = z.x;
+          ++real_zeros[std::min(locus_.interval(z.x), knots_.size() - 1)];
+        }
+        if (!std::isnan(unstable) &&
+            (std::isnan(e.first_unstable_real.first) || unstable < e.first_unstable_real.first))
+          e.first_unstable_real = {unstable, -1.0};
+      }
+    }
+  }
+
+  /// Sign changes of mode j's split partner over knot interval k (to account for the parity).
+  int partner_sign_changes(std::size_t k, int j) const {
+    const TrackedRoot& a = knots_[k].roots[j];
+    const TrackedRoot& b = knots_[k + 1].roots[j];
+    if (a.has_partner && b.has_partner) return (a.partner.real() > 0) != (b.partner.real() > 0);
+    // A pair that splits or joins inside: the partner meets the reported root at the centre.
+    double m = 0.0;
+    if (a.has_partner != b.has_partner && a.kind() != b.kind() &&
+        (a.kind() == RootKind::Oscillatory || b.kind() == RootKind::Oscillatory) &&
+        locus_.transition(k, j, &m)) {
+      const double end = a.has_partner ? a.partner.real() : b.partner.real();
+      return (end > 0) != (m > 0);
+    }
+    return 0;
+  }
+
+  void start_untracked(std::vector<std::string>& started, std::vector<Crossing>& out) {
+    const TrackState& s = knots_.front();
+    for (const auto& c : locus_.start_roots().candidates) {
+      if (!c.is_real() || !(c.p.real() > 0)) continue;
+      bool owned = false;
+      const double tolerance = 1e-6 * (std::abs(c.p) + locus_.scale());
+      for (const auto& r : s.roots)
+        owned = owned || (r.p.imag() == 0.0 && std::abs(r.p - c.p) < tolerance) ||
+                (r.has_partner && std::abs(r.partner - c.p) < tolerance);
+      if (owned) continue;
+      const std::string mode = dominant_label(locus_, c.z);
+      if (std::find(started.begin(), started.end(), mode) != started.end()) continue;
+      started.push_back(mode);
+      out.push_back(make_crossing(mode, CrossingKind::DivergenceOnset, s.t, 0.0, a_, 0.0, true));
+    }
+  }
+
+  /// A real root of an untracked branch crosses zero in knot interval k: where det T(0) does.
+  void untracked_crossing(std::size_t k, std::vector<Crossing>& out) {
+    const ScalarFunction g = [&](double v) {
+      return Sample{v, scaled_zero_determinant(locus_.form(v)), kUnknown, true};
+    };
+    const ScalarZero z = find_zero(g, g(knots_[k].t), g(knots_[k + 1].t), xtol_);
+    out_.evaluations += z.evaluations + 2;
+    if (z.status == Convergence::NoBracket) {
+      out_.failures.push_back(fmt::format(
+          "the sign of det T(0) changes between V = {} and {} but no crossing was found there",
+          knots_[k].t, knots_[k + 1].t));
+      return;
+    }
+    // The root at zero there: its vector names the branch, its slope says onset or recovery.
+    const RationalForm form = locus_.form(z.x);
+    const double delta = 1e-8 * std::max(std::abs(z.x), 1.0);
+    const RationalForm shifted = locus_.form(z.x + delta);
+    const Eigen::VectorXcd x = zero_root_vector(form).cast<Complex>();
+    const NewtonRoot r = newton_root(form, 0.0, x, {true, 1e3 * locus_.scale(), 12, locus_.scale()});
+    if (!r.converged()) {
+      out_.failures.push_back(
+          fmt::format("a real root crosses zero near V = {} but cannot be followed there", z.x));
+      return;
+    }
+    const double slope = root_derivative(form, shifted, delta, r).real();
+    const std::string mode = dominant_label(locus_, r.z);
+    if (z.status != Convergence::Converged)
+      out_.notes.push_back(fmt::format("a divergence crossing ({}) near V = {:.7g} was not refined to {:g}: {}",
+                                       mode, z.x, kCrossingTolerance, to_string(z.status)));
+    out.push_back(make_crossing(mode,
+                                slope > 0 ? CrossingKind::DivergenceOnset : CrossingKind::DivergenceRecovery,
+                                z.x, 0.0, a_, 0.0, false));
+  }
+
+  MinDamping min_damping(int j, const ModeEvents& e) const {
+    const auto& osc = e.oscillatory_min;
+    const double required = std::isnan(osc.second) ? 0.0 : std::max(0.0, -osc.second);
+    // A real root has zeta = -1 (unstable) or +1: the overall minimum is the first unstable real
+    // point if there is one, else the oscillatory minimum (else the mode is real and stable).
+    std::pair<double, double> all = osc;
+    if (!std::isnan(e.first_unstable_real.first)) all = e.first_unstable_real;
+    if (std::isnan(all.second)) all = {knots_.front().t, 1.0};
+    return {label(j), all.second, all.first, required};
+  }
+
+  const RootLocus& locus_;
+  const std::vector<TrackState>& knots_;
+  double zeta_s_, a_, xtol_ = 0.0;
+  CaseEvents& out_;
+};
 
 }  // namespace
 
-std::vector<MinDamping> find_min_damping(const RootLocus& locus) {
-  std::vector<MinDamping> out;
-  const auto& v = locus.velocities();
-  const auto& s = locus.states();
-  for (int j = 0; j < locus.tracked_modes(); ++j) {
-    const auto oscillatory = least_oscillatory_damping(locus, j);
-    const double required = std::isnan(oscillatory.second) ? 0.0 : std::max(0.0, -oscillatory.second);
-    // A real root has zeta = -1 (unstable) or +1: the overall minimum is the first unstable real
-    // point if there is one, else the oscillatory minimum (else the mode is real and stable).
-    std::pair<double, double> all = oscillatory;
-    for (std::size_t k = 0; k < v.size(); ++k) {
-      const auto p = s[k].roots[j].p;
-      if (is_real(p) && p.real() > 0) {
-        all = {v[k], -1.0};
-        break;
-      }
-    }
-    if (std::isnan(all.second)) all = {v.front(), 1.0};
-    out.push_back({locus.labels()[j], all.second, all.first, required});
-  }
+CaseEvents find_events(const RootLocus& locus, double structural_damping, double speed_of_sound) {
+  CaseEvents out;
+  EventFinder(locus, structural_damping, speed_of_sound, out).run();
   return out;
 }
 

@@ -4,17 +4,55 @@
 #include <cmath>
 #include <limits>
 
+#include <fmt/format.h>
+
 #include "ccflutter/core/error.hpp"
 
 namespace ccflutter::stability {
 
+using Eigen::VectorXcd;
+
+RootSet roots_in_form_coordinates(const ModalSystem& system, double velocity,
+                                  const std::optional<NeutralSubspace>& neutral,
+                                  const RationalForm& form) {
+  RootSet set = solve_roots(system, velocity, neutral);
+  for (auto& c : set.candidates) {
+    c.z = form.form_vector(c.p, c.z);
+    c.residual = rational_residual(form, c.p, c.z);
+  }
+  return set;
+}
+
+AirspeedFamily::AirspeedFamily(const AeroelasticModel& model)
+    : model_(model), neutral_(neutral_subspace(model)) {}
+
+RationalForm AirspeedFamily::form(double velocity) const {
+  return rational_form(model_.modal_system(velocity), neutral_, velocity);
+}
+
+RootSet AirspeedFamily::roots(double velocity, const RationalForm& form) const {
+  return roots_in_form_coordinates(model_.modal_system(velocity), velocity, neutral_, form);
+}
+
+DensityFamily::DensityFamily(const AeroelasticModel& model, double velocity)
+    : model_(model), neutral_(neutral_subspace(model)), velocity_(velocity) {}
+
+RationalForm DensityFamily::form(double s) const {
+  return rational_form(model_.modal_system(velocity_, s * s), neutral_, velocity_);
+}
+
+RootSet DensityFamily::roots(double s, const RationalForm& form) const {
+  return roots_in_form_coordinates(model_.modal_system(velocity_, s * s), velocity_, neutral_, form);
+}
+
 namespace {
 
-double frequency_scale(const AeroelasticModel& m) {
+double lowest_elastic_frequency(const AeroelasticModel& m) {
   const Eigen::VectorXd w = m.natural_frequencies();
-  double scale = 0;
-  for (int i = m.rigid_modes(); i < w.size(); ++i) scale = scale == 0 ? w(i) : std::min(scale, w(i));
-  return scale > 0 ? scale : 1.0;
+  double lowest = 0;
+  for (int i = m.rigid_modes(); i < w.size(); ++i)
+    if (w(i) > 0) lowest = lowest == 0 ? w(i) : std::min(lowest, w(i));
+  return lowest > 0 ? lowest : 1.0;
 }
 
 }  // namespace
@@ -23,170 +61,161 @@ RootLocus::RootLocus(const AeroelasticModel& model, std::vector<double> velociti
     : model_(model),
       velocities_(std::move(velocities)),
       neutral_(neutral_subspace(model)),
-      tracker_(model.definition().tracking, frequency_scale(model)),
-      fast_(model.definition().solver == SolverKind::Reduced) {
+      family_(model),
+      scale_(1e-3 * lowest_elastic_frequency(model)) {
   if (velocities_.empty()) throw Error("no airspeeds to analyse");
-  eval_ = [this](double v) { return solve_roots(model_.modal_system(v), v, neutral_); };
-
+  for (std::size_t k = 1; k < velocities_.size(); ++k)
+    if (!(velocities_[k] > velocities_[k - 1])) throw Error("airspeeds must be strictly increasing");
   const auto& modes = model.structure().basis.modes;
   const int rigid = model.rigid_modes(), n = model.modes();
-  std::vector<std::pair<double, int>> expected;
   if (rigid > 0) {
     labels_.push_back("SP");
     natural_.push_back(0.0);
   }
   for (int i = rigid; i < n; ++i) {
-    expected.emplace_back(modes[i].frequency, i);
     labels_.push_back(modes[i].label);
     natural_.push_back(modes[i].frequency);
   }
 
-  // Start from the in-vacuo modes: continue the air density from ~0 to its value at V0.
+  const double v0 = velocities_.front(), v1 = velocities_.back(), range = v1 - v0;
+  TrackState start = start_at_first_airspeed();
+  ContinuationOptions o;
+  o.t_begin = v0;
+  o.t_end = v1;
+  o.scale = scale_;
+  o.max_step = range > 0 ? range / 8 : 1.0;
+  o.min_step = range > 0 ? 1e-7 * range : 1.0;
+  o.derivative_step = 1e-8 * std::max(std::abs(v0), std::abs(v1));
+  o.parity = true;
+  o.accuracy = model.definition().tracking.step_accuracy;
+  o.eigen_every_step = model.definition().solver == SolverKind::Full;
+  continuation_ = std::make_unique<Continuation>(family_, o, model.definition().tracking);
+  knots_ = continuation_->run(std::move(start));
+  start_roots_ = family_.roots(v0, family_.form(v0));
+  ++start_counts_.eigen_solves;
+
+  // The output airspeeds: each from its knot interval (never part of the continuation).
+  for (double v : velocities_) {
+    const std::size_t k = interval(v);
+    const TrackState& a = knots_[k];
+    const TrackState& b = knots_[std::min(k + 1, knots_.size() - 1)];
+    std::optional<TrackState> s;
+    if (v == a.t) s = a;
+    else if (v == b.t) s = b;
+    else s = continuation_->evaluate(a, b, v, -1, false);
+    if (!s) throw NumericalError(fmt::format("the tracked roots could not be found at V = {}", v));
+    for (std::size_t i = 0; i < s->roots.size(); ++i) {
+      s->confidence[i] = std::min(a.confidence[i], b.confidence[i]);
+      s->flagged[i] = std::max(a.flagged[i], b.flagged[i]);
+    }
+    s->t = v;
+    states_.push_back(std::move(*s));
+  }
+}
+
+TrackState RootLocus::start_at_first_airspeed() {
   const double v0 = velocities_.front();
-  const RootEvaluator by_density = [this, v0](double log_factor) {
-    return solve_roots(model_.modal_system(v0, std::pow(10.0, log_factor)), v0, neutral_);
-  };
-  double t = -kContinuationDecades;
-  TrackState s = tracker_.start(by_density(t), t, expected, rigid > 0 ? 1 : 0, n);
-  while (t < 0) {
-    // Quarter decades: the short period grows like sqrt(density) from zero, by 1.33 a step.
-    t = std::min(0.0, t + kContinuationStep);
-    const auto form = rational_form(model_.modal_system(v0, std::pow(10.0, t)));
-    s = step(s, nullptr, t, *form, -1, by_density);
-  }
-  s.t = v0;
-  {
-    const ModalSystem system = model_.modal_system(v0);
-    const auto form = rational_form(system);
-    if (!form) throw NumericalError("the aerodynamic state matrix is not diagonal");
-    polish(s, *form);
-    parity_.push_back(stability::zero_crossing_sign(*form, v0, neutral_));
-  }
-  states_.push_back(std::move(s));
-  for (std::size_t k = 1; k < velocities_.size(); ++k) {
-    const TrackState* before = k >= 2 ? &states_[k - 2] : nullptr;
-    const ModalSystem system = model_.modal_system(velocities_[k]);
-    const auto form = rational_form(system);
-    states_.push_back(step(states_[k - 1], before, velocities_[k], *form, -1, eval_));
-    parity_.push_back(stability::zero_crossing_sign(*form, velocities_[k], neutral_));
-  }
-}
+  const DensityFamily density(model_, v0);
+  const double s0 = std::sqrt(kStartDensityFactor);
+  const RationalForm form = density.form(s0);
+  const auto& modes = model_.structure().basis.modes;
+  const int rigid = model_.rigid_modes(), n = model_.modes();
+  const TrackingOptions& tracking = model_.definition().tracking;
 
-bool RootLocus::zero_crossing_sign(double v) const {
-  return stability::zero_crossing_sign(*rational_form(model_.modal_system(v)), v, neutral_);
-}
-
-void RootLocus::polish(TrackState& s, const RationalForm& form) const {
-  for (auto& r : s.roots) {
-    polish_root(form, r.p, r.z);
-    if (r.has_partner) polish_root(form, r.partner, r.partner_z);
-  }
-}
-
-TrackState RootLocus::step(const TrackState& prev, const TrackState* prev2, double v,
-                           const RationalForm& form, int mode, const RootEvaluator& eval) const {
-  if (fast_) {
-    if (auto s = newton_step(prev, prev2, v, form, mode)) return std::move(*s);
-  }
-  TrackState s = tracker_.advance(eval, prev, prev2, v);
-  polish(s, form);
-  return s;
-}
-
-namespace {
-
-std::complex<double> extrapolate(std::complex<double> now, std::complex<double> before, double t,
-                                 double t_now, double t_before) {
-  return t_now == t_before ? now : now + (now - before) * ((t - t_now) / (t_now - t_before));
-}
-
-}  // namespace
-
-std::optional<TrackState> RootLocus::newton_step(const TrackState& prev, const TrackState* prev2,
-                                                 double v, const RationalForm& form,
-                                                 int only) const {
-  const int m = static_cast<int>(prev.roots.size());
-  for (const auto& r : prev.roots)  // near-real pairs: the eigen path sees them split
-    if (r.p.imag() != 0.0 && r.p.imag() <= kNewtonMinImag * std::abs(r.p)) return std::nullopt;
+  // Near vacuum the elastic roots sit at i omega_i with modal vector e_i, and the short period
+  // at the double zero root of the free rigid body: Newton, and the pair solver at p = 0.
   TrackState s;
-  s.t = v;
+  s.t = s0;
+  bool ok = true;
+  if (rigid > 0) {
+    const RootPair sp = solve_pair(form, 0.0, scale_, 1e-2 * lowest_elastic_frequency(model_));
+    ++start_counts_.pair_solves;
+    ok = sp.converged() && sp.polished;
+    if (ok && sp.discriminant > 0)
+      s.roots.push_back(TrackedRoot::real_pair(sp.roots[0].p, sp.roots[0].z, sp.roots[1].p, sp.roots[1].z));
+    else if (ok)
+      s.roots.push_back(TrackedRoot::single(sp.roots[0].p, sp.roots[0].z));
+  }
+  for (int i = rigid; i < n && ok; ++i) {
+    VectorXcd e = VectorXcd::Zero(n);
+    e(i) = 1.0;
+    const double w = modes[i].frequency;
+    const NewtonRoot r = newton_root(form, Complex(0.0, w), e, {false, 0.05 * w, 12, scale_});
+    ++start_counts_.newton_solves;
+    ok = r.converged() && r.p.imag() > 0.5 * w;
+    if (ok) s.roots.push_back(TrackedRoot::single(r.p, r.z));
+  }
+  // Two elastic modes with one root (equal in-vacuo frequencies): the eigen path sorts them out.
+  for (std::size_t i = 0; ok && i < s.roots.size(); ++i)
+    for (std::size_t k = 0; k < i; ++k)
+      if (std::abs(s.roots[i].p - s.roots[k].p) <= 1e-9 * std::abs(s.roots[i].p)) ok = false;
+  if (!ok) {
+    std::vector<std::pair<double, int>> expected;
+    for (int i = rigid; i < n; ++i) expected.emplace_back(modes[i].frequency, i);
+    const ModeTracker tracker(tracking, 1e3 * scale_);
+    ++start_counts_.eigen_solves;
+    s = tracker.start(density.roots(s0, form), s0, expected, rigid > 0 ? 1 : 0, n);
+  }
+  s.confidence.assign(s.roots.size(), 1.0);
+  s.flagged.assign(s.roots.size(), 0);
   s.notes = form.notes;
-  const double floor = 1e-3 * frequency_scale(model_);
-  std::vector<std::complex<double>> predicted(m);
-  // One Newton solve per root: complex for an oscillatory root, real for a real one (and for
-  // both roots of a split pair, which then reports the larger).
-  const auto solve = [&](std::complex<double> guess, const Eigen::VectorXcd& z, bool real,
-                         NewtonRoot& out) {
-    out = newton_root(form, guess, z, real, 0.5 * std::abs(guess) + floor);
-    if (!out.converged || mac(out.z, z) < kNewtonMinMac) return false;
-    return real || out.p.imag() > kNewtonMinImag * std::abs(out.p);
-  };
-  for (int i = 0; i < m; ++i) {
-    const TrackedRoot& a = prev.roots[i];
-    const bool real = a.p.imag() == 0.0;
-    predicted[i] = prev2 ? extrapolate(a.p, prev2->roots[i].p, v, prev.t, prev2->t) : a.p;
-    if (real) predicted[i] = predicted[i].real();
-    if (only >= 0 && i != only) {  // a query for one mode: the others stay at their prediction
-      TrackedRoot t = a;
-      t.p = predicted[i];
-      s.roots.push_back(std::move(t));
-      continue;
-    }
-    NewtonRoot r;
-    if (!solve(predicted[i], a.z, real, r)) return std::nullopt;
-    TrackedRoot t{r.p, r.z, false, {}, {}, r.residual};
-    if (a.has_partner) {
-      const bool paired_before = prev2 && prev2->roots[i].has_partner;
-      const std::complex<double> guess =
-          paired_before ? extrapolate(a.partner, prev2->roots[i].partner, v, prev.t, prev2->t).real()
-                        : a.partner;
-      NewtonRoot q;
-      if (!solve(guess, a.partner_z, true, q)) return std::nullopt;
-      // The pair about to merge (or both solves on one root): the eigen path decides.
-      if (std::abs(q.p - r.p) < 0.1 * std::abs(a.p - a.partner)) return std::nullopt;
-      t.has_partner = true;
-      if (q.p.real() > r.p.real()) {
-        t = TrackedRoot{q.p, q.z, true, r.p, r.z, q.residual};
-      } else {
-        t.partner = q.p;
-        t.partner_z = q.z;
-      }
-    }
-    s.roots.push_back(std::move(t));
-  }
-  // Confidence: the prediction error against the distance to every other known root (other
-  // modes and partners, the conjugate, the aerodynamic poles); low means a jump was possible.
-  for (int i = 0; i < m; ++i) {
-    if (only >= 0 && i != only) {
-      s.confidence.push_back(1.0);
-      s.flagged.push_back(0);
-      continue;
-    }
-    const auto& r = s.roots[i];
-    double distance = r.p.imag() > 0 ? 2.0 * r.p.imag() : std::numeric_limits<double>::infinity();
-    if (r.has_partner) distance = std::min(distance, std::abs(r.p - r.partner));
-    for (int k = 0; k < m; ++k) {
-      if (k == i) continue;
-      const auto& o = s.roots[k];
-      distance = std::min({distance, std::abs(r.p - o.p), std::abs(r.p - std::conj(o.p))});
-      if (o.has_partner) distance = std::min(distance, std::abs(r.p - o.partner));
-    }
-    for (double pole : form.poles) distance = std::min(distance, std::abs(r.p - pole));
-    const double error = std::abs(r.p - predicted[i]);
-    const double confidence = error == 0 ? 1.0 : std::max(0.0, 1.0 - error / distance);
-    if (confidence < model_.definition().tracking.min_confidence) return std::nullopt;
-    s.confidence.push_back(confidence);
-    s.flagged.push_back(0);
-  }
-  return s;
+
+  ContinuationOptions o;
+  o.t_begin = s0;
+  o.t_end = 1.0;
+  o.scale = scale_;
+  o.max_step = 0.25;
+  o.min_step = 1e-7;
+  o.derivative_step = 1e-8;
+  o.accuracy = tracking.step_accuracy;
+  o.eigen_every_step = model_.definition().solver == SolverKind::Full;
+  Continuation continuation(density, o, tracking);
+  std::vector<TrackState> knots = continuation.run(std::move(s));
+  start_counts_.add(continuation.counts());
+  TrackState last = std::move(knots.back());
+  last.t = v0;
+  for (auto& r : last.roots) r.has_derivative = false;  // slopes in s, not in V
+  return last;
 }
 
-TrackedRoot RootLocus::at(int mode, double v) const {
-  auto it = std::upper_bound(velocities_.begin(), velocities_.end(), v);
-  std::size_t k = it == velocities_.begin() ? 0 : static_cast<std::size_t>(it - velocities_.begin()) - 1;
-  if (velocities_[k] == v) return states_[k].roots[mode];
-  const TrackState* before = k >= 1 ? &states_[k - 1] : nullptr;
-  return step(states_[k], before, v, *rational_form(model_.modal_system(v)), mode, eval_).roots[mode];
+std::size_t RootLocus::interval(double v) const {
+  if (knots_.size() < 2) return 0;
+  const auto it = std::upper_bound(knots_.begin(), knots_.end(), v,
+                                   [](double x, const TrackState& s) { return x < s.t; });
+  const auto k = static_cast<std::size_t>(std::max<std::ptrdiff_t>(it - knots_.begin() - 1, 0));
+  return std::min(k, knots_.size() - 2);
+}
+
+std::optional<TrackedRoot> RootLocus::at(std::size_t k, int mode, double v, bool slopes) const {
+  const TrackState& a = knots_[k];
+  const TrackState& b = knots_[std::min(k + 1, knots_.size() - 1)];
+  const auto s = continuation_->evaluate(a, b, v, mode, slopes);
+  if (!s) return std::nullopt;
+  return s->roots[static_cast<std::size_t>(mode)];
+}
+
+std::optional<double> RootLocus::transition(std::size_t k, int mode, double* center) const {
+  const auto key = std::make_pair(k, mode);
+  auto it = transitions_.find(key);
+  if (it == transitions_.end()) {
+    const TrackState& a = knots_[k];
+    const TrackState& b = knots_[k + 1];
+    double m = 0.0;
+    const auto t = continuation_->transition(
+        a, b, mode, kEventTolerance * std::max(std::abs(a.t), std::abs(b.t)), &m);
+    it = transitions_.emplace(key, t ? std::optional<std::pair<double, double>>({*t, m}) : std::nullopt).first;
+  }
+  if (!it->second) return std::nullopt;
+  if (center) *center = it->second->second;
+  return it->second->first;
+}
+
+RootSet RootLocus::roots(double v) const { return family_.roots(v, family_.form(v)); }
+
+ContinuationCounts RootLocus::counts() const {
+  ContinuationCounts c = start_counts_;
+  if (continuation_) c.add(continuation_->counts());
+  return c;
 }
 
 }  // namespace ccflutter::stability

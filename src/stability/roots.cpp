@@ -1,26 +1,30 @@
 #include "ccflutter/stability/roots.hpp"
 
 #include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
 
 #include "ccflutter/core/error.hpp"
 
 namespace ccflutter::stability {
 
+using Eigen::MatrixXcd;
+using Eigen::MatrixXd;
+using Eigen::VectorXcd;
+using Eigen::VectorXd;
+
 std::optional<NeutralSubspace> neutral_subspace(const AeroelasticModel& model) {
   const auto& s = model.structure();
   if (s.model.support != structure::Support::Aircraft) return std::nullopt;
   // The retained modes are M-orthonormal and span both rigid motions: coordinates = Phi^T M v.
-  const Eigen::MatrixXd phi_m = s.basis.shapes.transpose() * s.model.mass;
+  const MatrixXd phi_m = s.basis.shapes.transpose() * s.model.mass;
   return NeutralSubspace{phi_m * s.model.rigid_plunge, phi_m * s.model.rigid_pitch};
 }
 
+// ------------------------------------------------------------------ state-matrix eigen solve
+
 namespace {
-
-using Eigen::MatrixXcd;
-using Eigen::MatrixXd;
-using Eigen::VectorXcd;
-
-using Complex = std::complex<double>;
 
 /// The state matrix with the neutral pair deflated: Q^T A Q = [A11 A12; 0 A22] with span(Q1)
 /// the invariant neutral subspace v1 = unit plunge displacement, v2 = unit pitch with the plunge
@@ -46,11 +50,41 @@ Candidate make_candidate(const MatrixXd& A, Complex p, VectorXcd v, int modes, d
   v.normalize();
   Candidate c;
   c.p = p;
-  c.residual = (A.cast<Complex>() * v - p * v).norm() / norm_a;
+  const VectorXcd av = (A * v.real()).cast<Complex>() + Complex(0, 1) * (A * v.imag()).cast<Complex>();
+  c.residual = (av - p * v).norm() / norm_a;
   c.z = v.head(modes);
   const double zn = c.z.norm();
   if (zn > 0) c.z /= zn;
   return c;
+}
+
+/// Adds an eigenvalue of the upper half plane; a complex pair split only by rounding (a double
+/// real root) is added as two real roots, so that both roots of a real pair are candidates.
+void add_candidate(RootSet& out, Candidate c) {
+  if (c.p.imag() != 0.0 && is_real_root(c.p)) {
+    c.p = c.p.real();
+    out.candidates.push_back(c);
+  }
+  out.candidates.push_back(std::move(c));
+}
+
+void check_finite(const MatrixXd& A, double velocity) {
+  if (!A.allFinite())
+    throw NumericalError(fmt::format(
+        "the state matrix at V = {} has non-finite entries (overflow: check the air density, "
+        "airspeeds and airfoil slopes)",
+        velocity));
+}
+
+template <class Solver>
+void check_eigenvalues(const Solver& es, double velocity) {
+  if (es.info() != Eigen::Success)
+    throw NumericalError(fmt::format("eigen solve of the state matrix at V = {} failed", velocity));
+  if (!es.eigenvalues().allFinite())
+    throw NumericalError(fmt::format(
+        "the eigenvalues of the state matrix at V = {} overflow (check the air density, airspeeds "
+        "and airfoil slopes)",
+        velocity));
 }
 
 }  // namespace
@@ -58,18 +92,19 @@ Candidate make_candidate(const MatrixXd& A, Complex p, VectorXcd v, int modes, d
 RootSet solve_roots(const ModalSystem& system, double velocity,
                     const std::optional<NeutralSubspace>& neutral) {
   const MatrixXd A = AeroelasticModel::state_matrix(system);
+  check_finite(A, velocity);
   const int n = system.modes(), dim = static_cast<int>(A.rows());
-  const double norm_a = A.norm();
+  const double norm_a = std::max(A.norm(), 1e-300);
   RootSet out;
   out.notes = system.notes;
 
   if (!neutral) {
     Eigen::EigenSolver<MatrixXd> es(A, true);
-    if (es.info() != Eigen::Success) throw NumericalError("eigen solve of the state matrix failed");
+    check_eigenvalues(es, velocity);
     for (int k = 0; k < dim; ++k) {
-      const std::complex<double> p = es.eigenvalues()(k);
+      const Complex p = es.eigenvalues()(k);
       if (p.imag() < 0) continue;
-      out.candidates.push_back(make_candidate(A, p, es.eigenvectors().col(k), n, norm_a));
+      add_candidate(out, make_candidate(A, p, es.eigenvectors().col(k), n, norm_a));
     }
     return out;
   }
@@ -79,153 +114,468 @@ RootSet solve_roots(const ModalSystem& system, double velocity,
   const MatrixXd& B = d.B;
   const MatrixXd A11 = B.topLeftCorner(2, 2), A12 = B.topRightCorner(2, dim - 2);
   Eigen::EigenSolver<MatrixXd> es(B.bottomRightCorner(dim - 2, dim - 2), true);
-  if (es.info() != Eigen::Success) throw NumericalError("eigen solve of the state matrix failed");
+  check_eigenvalues(es, velocity);
   for (int k = 0; k < dim - 2; ++k) {
-    const std::complex<double> p = es.eigenvalues()(k);
+    const Complex p = es.eigenvalues()(k);
     if (p.imag() < 0) continue;
     const VectorXcd y = es.eigenvectors().col(k);
     // Back to the full state: [u; y] with (p I - A11) u = A12 y.
-    const Eigen::Matrix2cd shifted = p * Eigen::Matrix2cd::Identity() - A11.cast<std::complex<double>>();
+    const Eigen::Matrix2cd shifted = p * Eigen::Matrix2cd::Identity() - A11.cast<Complex>();
     VectorXcd full(dim);
-    full.head(2) = shifted.fullPivLu().solve(A12.cast<std::complex<double>>() * y);
+    full.head(2) = shifted.fullPivLu().solve(A12.cast<Complex>() * y);
     full.tail(dim - 2) = y;
-    out.candidates.push_back(
-        make_candidate(A, p, Q.cast<std::complex<double>>() * full, n, norm_a));
+    add_candidate(out, make_candidate(A, p, Q.cast<Complex>() * full, n, norm_a));
   }
   return out;
 }
 
-std::optional<RationalForm> rational_form(const ModalSystem& s) {
-  if (!s.A.isDiagonal(0.0)) return std::nullopt;
-  RationalForm f{s.M, s.C, s.K, {}, {}, {}, s.notes};
-  const int n = s.modes();
-  for (int k = 0; k < s.states(); ++k) {
-    const double pole = s.A(k, k);
-    const auto it = std::find(f.poles.begin(), f.poles.end(), pole);
-    const std::size_t j = static_cast<std::size_t>(it - f.poles.begin());
-    if (it == f.poles.end()) {
-      f.poles.push_back(pole);
-      f.R1.push_back(MatrixXd::Zero(n, n));
-      f.R2.push_back(MatrixXd::Zero(n, n));
-    }
-    f.R1[j].noalias() += s.F.col(k) * s.G1.row(k);
-    f.R2[j].noalias() += s.F.col(k) * s.G2.row(k);
-  }
-  return f;
+// ------------------------------------------------------------------ the rational form
+
+bool RationalForm::finite() const {
+  if (!M.allFinite() || !C.allFinite() || !K.allFinite()) return false;
+  for (std::size_t j = 0; j < poles.size(); ++j)
+    if (!std::isfinite(poles[j]) || !Q[j].allFinite()) return false;
+  return true;
 }
 
-template <class Matrix>
-void RationalForm::evaluate(Complex p, Matrix& T, Matrix& dT) const {
-  // T = p^2 M + p C + K - sum c_j R1_j - sum p c_j R2_j, c_j = 1/(p - lambda_j), built from real
-  // matrices times complex scalars (real and imaginary parts separately, no complex temporaries).
-  const auto add = [](Matrix& X, Complex a, const MatrixXd& R) {
-    X.real().noalias() += a.real() * R;
-    X.imag().noalias() += a.imag() * R;
-  };
-  T.setZero(modes(), modes());
-  dT.setZero(modes(), modes());
-  add(T, p * p, M);
-  add(T, p, C);
-  T.real() += K;
-  add(dT, 2.0 * p, M);
-  dT.real() += C;
-  for (std::size_t j = 0; j < poles.size(); ++j) {
-    const Complex c = 1.0 / (p - poles[j]);
-    add(T, -c, R1[j]);
-    add(T, -p * c, R2[j]);
-    add(dT, c * c, R1[j]);  // d/dp of -(R1 + p R2) c = -R2 c + (R1 + p R2) c^2
-    add(dT, p * c * c - c, R2[j]);
+RationalForm rational_form(const ModalSystem& s, const std::optional<NeutralSubspace>& neutral,
+                           double velocity) {
+  if (!s.A.isDiagonal(0.0))
+    throw NumericalError("the aerodynamic state matrix is not diagonal (no rational form)");
+  const int n = s.modes();
+  // Group the states by pole: R1_j = sum F[:,k] G1[k,:], R2_j = sum F[:,k] G2[k,:] over the states
+  // k at lambda_j, so that T(p) = p^2 M + p C + K - sum_j (R1_j + p R2_j) / (p - lambda_j).
+  std::vector<double> poles;
+  std::vector<MatrixXd> R1, R2;
+  for (int k = 0; k < s.states(); ++k) {
+    const double pole = s.A(k, k);
+    const auto it = std::find(poles.begin(), poles.end(), pole);
+    const auto j = static_cast<std::size_t>(it - poles.begin());
+    if (it == poles.end()) {
+      poles.push_back(pole);
+      R1.push_back(MatrixXd::Zero(n, n));
+      R2.push_back(MatrixXd::Zero(n, n));
+    }
+    R1[j].noalias() += s.F.col(k) * s.G1.row(k);
+    R2[j].noalias() += s.F.col(k) * s.G2.row(k);
   }
+  RationalForm f;
+  f.M = s.M;
+  f.C = s.C;
+  f.K = s.K;
+  f.notes = s.notes;
+  if (neutral) {
+    // Columns of the altitude and climb directions divided by p (file comment):
+    //   a(p) = T(p) U / p = p M U + C U - sum R2_j U / (p - lambda_j)        (K U = R1_j U = 0)
+    //   b(p) = (T(p) P + V a(p)) / p = p M P + C P + V M U - sum R2_j P / (p - lambda_j)
+    // (the climb has no angle of attack: K P + V C U = 0 and R1_j P + V R2_j U = 0).
+    const VectorXd& U = neutral->plunge;
+    const VectorXd& P = neutral->pitch;
+    f.K.col(0) = s.C * U;
+    f.K.col(1) = s.C * P + velocity * (s.M * U);
+    f.C.col(0) = s.M * U;
+    f.C.col(1) = s.M * P;
+    f.M.col(0).setZero();
+    f.M.col(1).setZero();
+    for (std::size_t j = 0; j < poles.size(); ++j) {
+      const VectorXd a = R2[j] * U, b = R2[j] * P;
+      R1[j].col(0) = a;
+      R1[j].col(1) = b;
+      R2[j].col(0).setZero();
+      R2[j].col(1).setZero();
+    }
+    f.deflated = true;
+    f.velocity = velocity;
+    f.plunge = U;
+    f.pitch = P;
+  }
+  // (R1 + p R2) / (p - lambda) = R2 + (R1 + lambda R2) / (p - lambda).
+  f.poles = poles;
+  for (std::size_t j = 0; j < poles.size(); ++j) {
+    f.K -= R2[j];
+    f.Q.push_back(R1[j] + poles[j] * R2[j]);
+  }
+  if (!f.finite())
+    throw NumericalError(fmt::format(
+        "the aeroelastic matrices at V = {} have non-finite entries (overflow: check the air "
+        "density, airspeeds and airfoil slopes)",
+        velocity));
+  return f;
 }
 
 namespace {
 
+template <class Matrix>
+void add_scaled(Matrix& X, Complex a, const MatrixXd& R) {
+  X.real().noalias() += a.real() * R;
+  X.imag().noalias() += a.imag() * R;
+}
+
+}  // namespace
+
+template <class Matrix>
+void RationalForm::evaluate(Complex p, Matrix& T) const {
+  T.setZero(modes(), modes());
+  add_scaled(T, p * p, M);
+  add_scaled(T, p, C);
+  T.real() += K;
+  for (std::size_t j = 0; j < poles.size(); ++j) add_scaled(T, -1.0 / (p - poles[j]), Q[j]);
+}
+
+template <class Matrix>
+void RationalForm::evaluate(Complex p, Matrix& T, Matrix& dT) const {
+  T.setZero(modes(), modes());
+  dT.setZero(modes(), modes());
+  add_scaled(T, p * p, M);
+  add_scaled(T, p, C);
+  T.real() += K;
+  add_scaled(dT, 2.0 * p, M);
+  dT.real() += C;
+  for (std::size_t j = 0; j < poles.size(); ++j) {
+    const Complex c = 1.0 / (p - poles[j]);
+    add_scaled(T, -c, Q[j]);
+    add_scaled(dT, c * c, Q[j]);
+  }
+}
+
+template <class Matrix>
+void RationalForm::evaluate(Complex p, Matrix& T, Matrix& dT, Matrix& d2T) const {
+  evaluate(p, T, dT);
+  d2T.setZero(modes(), modes());
+  d2T.real() += 2.0 * M;
+  for (std::size_t j = 0; j < poles.size(); ++j) {
+    const Complex c = 1.0 / (p - poles[j]);
+    add_scaled(d2T, -2.0 * c * c * c, Q[j]);
+  }
+}
+
+using SmallMatrix = Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic, 0, 8, 8>;
+template void RationalForm::evaluate(Complex, MatrixXcd&) const;
+template void RationalForm::evaluate(Complex, MatrixXcd&, MatrixXcd&) const;
+template void RationalForm::evaluate(Complex, MatrixXcd&, MatrixXcd&, MatrixXcd&) const;
+template void RationalForm::evaluate(Complex, SmallMatrix&) const;
+template void RationalForm::evaluate(Complex, SmallMatrix&, SmallMatrix&) const;
+
+namespace {
+
+/// Z(p) of a deflated form (file comment of roots.hpp).
+MatrixXcd change_of_variables(const RationalForm& f, Complex p) {
+  const int n = f.modes();
+  MatrixXcd Z = MatrixXcd::Identity(n, n);
+  Z.col(0) = f.plunge.cast<Complex>() / p;
+  Z.col(1) = (f.pitch.cast<Complex>() + f.velocity * f.plunge.cast<Complex>() / p) / p;
+  return Z;
+}
+
+VectorXcd unit(VectorXcd v) {
+  const double norm = v.norm();
+  if (norm > 0 && std::isfinite(norm)) v /= norm;
+  return v;
+}
+
+}  // namespace
+
+VectorXcd RationalForm::modal_vector(Complex p, const VectorXcd& form_vector) const {
+  if (!deflated || p == 0.0) return unit(form_vector);
+  return unit(change_of_variables(*this, p) * form_vector);
+}
+
+VectorXcd RationalForm::form_vector(Complex p, const VectorXcd& modal_vector) const {
+  if (!deflated || p == 0.0) return unit(modal_vector);
+  return unit(change_of_variables(*this, p).partialPivLu().solve(modal_vector));
+}
+
+double rational_residual(const RationalForm& form, Complex p, const VectorXcd& z) {
+  MatrixXcd T;
+  form.evaluate(p, T);
+  const double denominator = T.norm() * z.norm();
+  return denominator > 0 ? (T * z).norm() / denominator : 0.0;
+}
+
+// ------------------------------------------------------------------ Newton on T(p)
+
+namespace {
+
+constexpr double kStepTolerance = 1e-13;
+constexpr double kResidualTolerance = 1e-14;
+
 /// Newton with matrices of at most MaxN modes on the stack (no heap traffic in the hot path).
 template <int MaxN>
-NewtonRoot newton(const RationalForm& form, Complex p0, const VectorXcd& z0, bool real_root,
-                  double max_move, int max_iterations) {
+NewtonRoot newton(const RationalForm& form, Complex p0, const VectorXcd& z0, const NewtonOptions& o) {
   using Mat = Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic, 0, MaxN, MaxN>;
-  using Big = Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic, 0, MaxN + 1, MaxN + 1>;
-  using Vec = Eigen::Matrix<Complex, Eigen::Dynamic, 1, 0, MaxN + 1, 1>;
+  using Big = Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic, 0,
+                            MaxN == Eigen::Dynamic ? Eigen::Dynamic : MaxN + 1,
+                            MaxN == Eigen::Dynamic ? Eigen::Dynamic : MaxN + 1>;
+  using Vec = Eigen::Matrix<Complex, Eigen::Dynamic, 1, 0,
+                            MaxN == Eigen::Dynamic ? Eigen::Dynamic : MaxN + 1, 1>;
   const int n = form.modes();
   NewtonRoot r;
-  r.p = p0;
-  Vec z = z0 / z0.norm();
+  r.p = o.real ? Complex(p0.real(), 0.0) : p0;
+  const double z0_norm = z0.norm();
+  if (z0.size() != n || !(z0_norm > 0) || !std::isfinite(z0_norm) || !std::isfinite(std::abs(p0))) {
+    r.status = Convergence::NotFinite;
+    r.z = VectorXcd::Zero(n);
+    return r;
+  }
+  Vec z = z0 / z0_norm;
+  r.z = z;
   const Vec w = z;  // normalisation w^H z = 1
   Mat T(n, n), dT(n, n);
   Big J(n + 1, n + 1);
   Vec rhs(n + 1);
-  for (r.iterations = 1; r.iterations <= max_iterations; ++r.iterations) {
+  bool small_step = false;
+  for (int it = 0;; ++it) {
     form.evaluate(r.p, T, dT);
+    const Vec Tz = T * z;
+    const double t_norm = T.norm(), z_norm = z.norm();
+    r.residual = t_norm * z_norm > 0 ? Tz.norm() / (t_norm * z_norm) : 0.0;
+    if (!std::isfinite(r.residual) || !std::isfinite(t_norm)) {
+      r.status = Convergence::NotFinite;
+      r.z = z / z_norm;
+      return r;
+    }
     J.topLeftCorner(n, n) = T;
     J.topRightCorner(n, 1) = dT * z;
     J.bottomLeftCorner(1, n) = w.adjoint();
     J(n, n) = 0.0;
-    rhs.head(n) = -T * z;
-    rhs(n) = 1.0 - w.dot(z);
-    const Vec step = J.partialPivLu().solve(rhs);
-    z += step.head(n);
-    Complex dp = step(n);
-    if (real_root) dp = dp.real();
-    r.p += dp;
-    if (!std::isfinite(std::abs(r.p)) || std::abs(r.p - p0) > max_move) return r;
-    if (std::abs(dp) <= 1e-14 * std::max(1.0, std::abs(r.p))) {
-      r.converged = true;
+    const Eigen::PartialPivLU<Big> lu(J);
+    if (small_step || r.residual <= kResidualTolerance) {
+      // Converged: the left vector from the adjoint bordered system J^H [y; mu] = e_n+1
+      // (T^H y = 0 and (T' z)^H y = 1 at a root).
+      Vec e = Vec::Zero(n + 1);
+      e(n) = 1.0;
+      const Vec ym = lu.adjoint().solve(e);
+      r.z = z / z_norm;
+      r.y = ym.head(n) * z_norm;  // keeps y^H T' z = 1 for the unit z
+      r.status = ym.allFinite() ? Convergence::Converged : Convergence::NotFinite;
       break;
     }
+    if (it >= o.max_iterations) {
+      r.status = Convergence::MaxIterations;
+      r.z = z / z_norm;
+      return r;
+    }
+    rhs.head(n) = -Tz;
+    rhs(n) = 1.0 - w.dot(z);
+    const Vec step = lu.solve(rhs);
+    if (!step.allFinite()) {
+      r.status = Convergence::NotFinite;
+      r.z = z / z_norm;
+      return r;
+    }
+    z += step.head(n);
+    Complex dp = step(n);
+    if (o.real) dp = dp.real();
+    r.p += dp;
+    r.iterations = it + 1;
+    if (!std::isfinite(std::abs(r.p))) {
+      r.status = Convergence::NotFinite;
+      return r;
+    }
+    if (std::abs(r.p - p0) > o.max_move) {
+      r.status = Convergence::Failed;
+      r.z = z / z.norm();
+      return r;
+    }
+    small_step = std::abs(dp) <= kStepTolerance * std::max(std::abs(r.p), o.scale);
   }
-  if (!r.converged) return r;
-  if (real_root) r.p = Complex(r.p.real(), 0.0);
-  if (r.p.imag() < 0) {
+  if (r.status != Convergence::Converged) return r;
+  if (o.real) r.p = Complex(r.p.real(), 0.0);
+  if (r.p.imag() < 0) {  // the conjugate root: report the upper half plane
     r.p = std::conj(r.p);
-    z = z.conjugate();
+    r.z = r.z.conjugate();
+    r.y = r.y.conjugate();
   }
-  z /= z.norm();
-  form.evaluate(r.p, T, dT);
-  r.residual = (T * z).norm() / std::max(T.norm(), 1e-300);
-  r.z = z;
   return r;
 }
 
 }  // namespace
 
-NewtonRoot newton_root(const RationalForm& form, std::complex<double> p0, const Eigen::VectorXcd& z0,
-                       bool real_root, double max_move, int max_iterations) {
+NewtonRoot newton_root(const RationalForm& form, Complex p0, const VectorXcd& z0,
+                       const NewtonOptions& options) {
   // Stack storage for the usual few modes; heap beyond.
-  if (form.modes() <= 8) return newton<8>(form, p0, z0, real_root, max_move, max_iterations);
-  return newton<Eigen::Dynamic>(form, p0, z0, real_root, max_move, max_iterations);
+  if (form.modes() <= 8) return newton<8>(form, p0, z0, options);
+  return newton<Eigen::Dynamic>(form, p0, z0, options);
 }
 
-void polish_root(const RationalForm& form, std::complex<double>& p, Eigen::VectorXcd& z) {
-  const bool real = p.imag() == 0.0;
-  const NewtonRoot r = newton_root(form, p, z, real, 1e-6 * std::max(1.0, std::abs(p)), 6);
-  if (!r.converged) return;
-  p = r.p;
-  z = r.z;
+Complex root_derivative(const RationalForm& form, const RationalForm& shifted, double delta,
+                        const NewtonRoot& root) {
+  MatrixXcd T0, T1;
+  form.evaluate(root.p, T0);
+  shifted.evaluate(root.p, T1);
+  const VectorXcd dTz = (T1 * root.z - T0 * root.z) / delta;
+  Complex dp = -root.y.dot(dTz);  // y^H (T_t z)
+  if (root.p.imag() == 0.0) dp = dp.real();
+  return dp;
 }
 
-bool zero_crossing_sign(const RationalForm& f, double velocity,
-                        const std::optional<NeutralSubspace>& neutral) {
-  // At p = 0 (lambda_j < 0): T(0) = K + sum R1_j / lambda_j, T'(0) = C + sum R1_j / lambda_j^2
-  // + sum R2_j / lambda_j.
-  MatrixXd T0 = f.K, dT0 = f.C;
-  for (std::size_t j = 0; j < f.poles.size(); ++j) {
-    T0 += f.R1[j] / f.poles[j];
-    dT0 += f.R1[j] / (f.poles[j] * f.poles[j]) + f.R2[j] / f.poles[j];
+// ------------------------------------------------------------------ a pair about to form
+
+RootPair solve_pair(const RationalForm& form, double center_guess, double scale, double max_move) {
+  const int n = form.modes();
+  RootPair out;
+  if (!std::isfinite(center_guess)) {
+    out.status = Convergence::NotFinite;
+    return out;
   }
-  if (neutral) {
-    // Altitude: T(p) U = p a(p), a = (pM + C - sum R2_j/(p - lambda_j)) U. Climb: T(p) P + V a(p)
-    // = p b(p), b(0) = T'(0) P + V a'(0), a'(0) = (M + sum R2_j / lambda_j^2) U.
-    const Eigen::VectorXd& U = neutral->plunge;
-    MatrixXd a0 = f.C, da0 = f.M;
-    for (std::size_t j = 0; j < f.poles.size(); ++j) {
-      a0 += f.R2[j] / f.poles[j];
-      da0 += f.R2[j] / (f.poles[j] * f.poles[j]);
+  MatrixXcd T, dT, d2T;
+  // Borders from the near null space of T at the guess (left b, right c).
+  form.evaluate(Complex(center_guess, 0.0), T);
+  const Eigen::JacobiSVD<MatrixXd> svd(T.real(), Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const VectorXd b = svd.matrixU().col(n - 1), c = svd.matrixV().col(n - 1);
+  if (!b.allFinite() || !c.allFinite()) {
+    out.status = Convergence::NotFinite;
+    return out;
+  }
+  MatrixXd B(n + 1, n + 1);
+  VectorXd e = VectorXd::Zero(n + 1), rhs(n + 1);
+  e(n) = 1.0;
+  double p = center_guess, g = 0, g2 = 0;
+  VectorXd x;
+  // Newton on g'(p) = 0: g, g', g'' from one LU of the bordered matrix (d/dp of [T b; b^T 0]
+  // [x; g] = e gives [x'; g'] = -B^-1 [T' x; 0], [x''; g''] = -B^-1 [T'' x + 2 T' x'; 0]).
+  for (int it = 0; it < 40; ++it) {
+    form.evaluate(Complex(p, 0.0), T, dT, d2T);
+    B.topLeftCorner(n, n) = T.real();
+    B.topRightCorner(n, 1) = b;
+    B.bottomLeftCorner(1, n) = c.transpose();
+    B(n, n) = 0.0;
+    const Eigen::PartialPivLU<MatrixXd> lu(B);
+    const VectorXd s0 = lu.solve(e);
+    x = s0.head(n);
+    g = s0(n);
+    rhs.head(n) = -(dT.real() * x);
+    rhs(n) = 0.0;
+    const VectorXd s1 = lu.solve(rhs);
+    rhs.head(n) = -(d2T.real() * x + 2.0 * dT.real() * s1.head(n));
+    const VectorXd s2 = lu.solve(rhs);
+    g2 = s2(n);
+    const double step = -s1(n) / g2;
+    if (!std::isfinite(step) || !std::isfinite(g)) {
+      out.status = Convergence::NotFinite;
+      return out;
     }
-    T0.col(0) = a0 * U;  // the rigid coordinates are the first two modes (PL, PT)
-    T0.col(1) = dT0 * neutral->pitch + velocity * (da0 * U);
+    p += step;
+    if (std::abs(p - center_guess) > max_move) {
+      out.status = Convergence::Failed;
+      return out;
+    }
+    if (std::abs(step) <= kStepTolerance * std::max(std::abs(p), scale)) {
+      out.status = Convergence::Converged;
+      break;
+    }
   }
-  return Eigen::PartialPivLU<MatrixXd>(T0).determinant() < 0;
+  if (out.status != Convergence::Converged) return out;
+  out.center = p;
+  out.discriminant = -2.0 * g / g2;
+  // Polish the two roots where they are apart enough for Newton to tell them apart.
+  const double half = std::sqrt(std::abs(out.discriminant));
+  if (half <= 1e-7 * std::max(std::abs(p), scale)) return out;
+  const VectorXcd z0 = x.cast<Complex>();
+  if (out.discriminant > 0) {
+    NewtonOptions o{true, 0.75 * half, 12, scale};
+    out.roots[0] = newton_root(form, p + half, z0, o);
+    out.roots[1] = newton_root(form, p - half, z0, o);
+    const auto& r0 = out.roots[0];
+    const auto& r1 = out.roots[1];
+    if (r0.converged() && r1.converged() && r0.p.real() - r1.p.real() > 0.5 * half) {
+      out.polished = true;
+      out.center = 0.5 * (r0.p.real() + r1.p.real());
+      out.discriminant = std::pow(0.5 * (r0.p.real() - r1.p.real()), 2);
+    }
+  } else {
+    NewtonOptions o{false, 0.75 * half, 12, scale};
+    out.roots[0] = newton_root(form, Complex(p, half), z0, o);
+    const auto& r0 = out.roots[0];
+    if (r0.converged() && r0.p.imag() > 0.25 * half) {
+      out.polished = true;
+      out.center = r0.p.real();
+      out.discriminant = -r0.p.imag() * r0.p.imag();
+    }
+  }
+  return out;
+}
+
+// ------------------------------------------------------------------ every root at once
+
+RootSet all_roots(const RationalForm& f) {
+  if (f.deflated) throw NumericalError("all_roots: the form is deflated (singular M)");
+  const int n = f.modes(), J = static_cast<int>(f.poles.size()), dim = (2 + J) * n;
+  // p z = v;  p M v = -K z - C v + sum Q_j y_j;  p y_j = z + lambda_j y_j.
+  const Eigen::PartialPivLU<MatrixXd> lu(f.M);
+  MatrixXd A = MatrixXd::Zero(dim, dim);
+  A.block(0, n, n, n).setIdentity();
+  A.block(n, 0, n, n) = -lu.solve(f.K);
+  A.block(n, n, n, n) = -lu.solve(f.C);
+  for (int j = 0; j < J; ++j) {
+    A.block(n, (2 + j) * n, n, n) = lu.solve(f.Q[j]);
+    A.block((2 + j) * n, 0, n, n).setIdentity();
+    A.block((2 + j) * n, (2 + j) * n, n, n).diagonal().setConstant(f.poles[j]);
+  }
+  check_finite(A, 0.0);
+  Eigen::EigenSolver<MatrixXd> es(A, true);
+  check_eigenvalues(es, 0.0);
+  RootSet out;
+  out.notes = f.notes;
+  for (int k = 0; k < dim; ++k) {
+    const Complex p = es.eigenvalues()(k);
+    if (p.imag() < 0) continue;
+    const VectorXcd v = es.eigenvectors().col(k);
+    if (v.head(n).norm() <= 1e-8 * v.norm()) continue;  // hidden at a pole
+    Candidate c;
+    c.p = p;
+    c.z = unit(v.head(n));
+    c.residual = rational_residual(f, p, c.z);
+    add_candidate(out, std::move(c));
+  }
+  return out;
+}
+
+// ------------------------------------------------------------------ p = 0
+
+namespace {
+
+MatrixXd at_zero(const RationalForm& f) {
+  // T(0) = K + sum Q_j / lambda_j (lambda_j != 0).
+  MatrixXd T0 = f.K;
+  for (std::size_t j = 0; j < f.poles.size(); ++j) T0 += f.Q[j] / f.poles[j];
+  return T0;
+}
+
+}  // namespace
+
+bool zero_crossing_sign(const RationalForm& form) {
+  const Eigen::PartialPivLU<MatrixXd> lu(at_zero(form));
+  double sign = lu.permutationP().determinant();
+  const auto& u = lu.matrixLU();
+  for (int i = 0; i < u.rows(); ++i) sign *= u(i, i) < 0 ? -1.0 : (u(i, i) > 0 ? 1.0 : 0.0);
+  return sign < 0;
+}
+
+double scaled_zero_determinant(const RationalForm& form) {
+  const MatrixXd T0 = at_zero(form);
+  const Eigen::PartialPivLU<MatrixXd> lu(T0);
+  double sign = lu.permutationP().determinant(), log_value = 0.0;
+  const auto& u = lu.matrixLU();
+  for (int i = 0; i < u.rows(); ++i) {
+    if (u(i, i) == 0.0) return 0.0;
+    sign *= u(i, i) < 0 ? -1.0 : 1.0;
+    const double row = T0.row(i).norm();
+    log_value += std::log(std::abs(u(i, i))) - std::log(row);
+  }
+  return sign * std::exp(log_value);
+}
+
+VectorXd zero_root_vector(const RationalForm& form) {
+  const MatrixXd T0 = at_zero(form);
+  const Eigen::FullPivLU<MatrixXd> lu(T0);
+  VectorXd x = lu.solve(VectorXd::Ones(T0.rows()));
+  if (!x.allFinite() || x.norm() == 0) {
+    // Exactly singular: a kernel vector.
+    const MatrixXd k = lu.kernel();
+    x = k.col(0);
+  }
+  return x / x.norm();
 }
 
 }  // namespace ccflutter::stability

@@ -20,6 +20,53 @@ double damping_ratio(std::complex<double> p) {
   return r == 0 ? 0.0 : -p.real() / r;
 }
 
+TrackedRoot TrackedRoot::single(std::complex<double> p, Eigen::VectorXcd z, double residual) {
+  TrackedRoot r;
+  r.p = p;
+  r.z = std::move(z);
+  r.residual = residual;
+  return r;
+}
+
+TrackedRoot TrackedRoot::real_pair(std::complex<double> p, Eigen::VectorXcd z,
+                                   std::complex<double> partner, Eigen::VectorXcd partner_z,
+                                   double residual) {
+  TrackedRoot r = single(p, std::move(z), residual);
+  r.has_partner = true;
+  r.partner = partner;
+  r.partner_z = std::move(partner_z);
+  return r;
+}
+
+RootKind TrackedRoot::kind() const {
+  if (p.imag() != 0.0) return RootKind::Oscillatory;
+  return has_partner ? RootKind::RealPair : RootKind::Real;
+}
+
+double TrackedRoot::center() const {
+  return has_partner ? 0.5 * (p.real() + partner.real()) : p.real();
+}
+
+double TrackedRoot::discriminant() const {
+  if (has_partner) return std::pow(0.5 * (p.real() - partner.real()), 2);
+  return -p.imag() * p.imag();
+}
+
+double TrackedRoot::center_slope() const {
+  return has_partner ? 0.5 * (dp.real() + dpartner.real()) : dp.real();
+}
+
+double TrackedRoot::discriminant_slope() const {
+  if (has_partner) return 0.5 * (p.real() - partner.real()) * (dp.real() - dpartner.real());
+  return -2.0 * p.imag() * dp.imag();
+}
+
+std::pair<std::complex<double>, std::complex<double>> pair_roots(double center, double discriminant) {
+  const double half = std::sqrt(std::abs(discriminant));
+  if (discriminant < 0) return {{center, half}, {center, -half}};
+  return {center + half, center - half};
+}
+
 ModeTracker::ModeTracker(TrackingOptions options, double frequency_scale)
     : options_(options), scale_floor_(1e-3 * std::max(frequency_scale, 1e-9)) {}
 
@@ -48,17 +95,17 @@ TrackState ModeTracker::assign(const RootSet& roots, double t,
   for (int i = 0; i < static_cast<int>(predicted.size()); ++i) {
     slots.push_back({i, predicted[i]});
     if (predicted[i].has_partner)
-      slots.push_back({i, TrackedRoot{predicted[i].partner, predicted[i].partner_z, false, {}, {}, 0.0}});
+      slots.push_back({i, TrackedRoot::single(predicted[i].partner, predicted[i].partner_z)});
   }
   const int count = static_cast<int>(roots.candidates.size());
-  if (count < static_cast<int>(slots.size()))
-    throw NumericalError("fewer roots than tracked modes; the state matrix lost structural roots");
   // A partner slot may stay empty (its pair merged back into one oscillatory root): one dummy
   // column per partner slot, at the partner cost; other slots cannot take it.
   std::vector<int> partner_slot;
   for (std::size_t k = 0; k < slots.size(); ++k)
     if (k > 0 && slots[k].mode == slots[k - 1].mode) partner_slot.push_back(static_cast<int>(k));
   const int partners = static_cast<int>(partner_slot.size());
+  if (count + partners < static_cast<int>(slots.size()))
+    throw NumericalError("fewer roots than tracked modes; the state matrix lost structural roots");
   Eigen::MatrixXd cost_matrix(slots.size(), count + partners);
   cost_matrix.rightCols(partners).setConstant(1e300);
   for (std::size_t k = 0; k < slots.size(); ++k)
@@ -107,7 +154,8 @@ TrackState ModeTracker::assign(const RootSet& roots, double t,
         }
       }
     }
-    TrackedRoot r{c->p, c->z, partner >= 0, {}, {}, c->residual};
+    TrackedRoot r = TrackedRoot::single(c->p, c->z, c->residual);
+    r.has_partner = partner >= 0;
     if (partner >= 0) {
       r.partner = roots.candidates[partner].p;
       r.partner_z = roots.candidates[partner].z;
@@ -170,7 +218,7 @@ TrackState ModeTracker::start(const RootSet& roots, double t,
   for (const auto& [omega, index] : expected) {
     Eigen::VectorXcd e = Eigen::VectorXcd::Zero(modal_dofs);
     e(index) = 1.0;
-    predicted.push_back({{0.0, omega}, e, false, {}, {}, 0.0});
+    predicted.push_back(TrackedRoot::single({0.0, omega}, e));
   }
   TrackState s = assign(roots, t, predicted);
   if (near_zero_modes == 0) return s;
@@ -189,12 +237,12 @@ TrackState ModeTracker::start(const RootSet& roots, double t,
     throw NumericalError("no roots left for the rigid-body modes");
   for (int k = 0; k < near_zero_modes; ++k) {
     const Candidate& c = roots.candidates[free[k]];
-    TrackedRoot r{c.p, c.z, false, {}, {}, c.residual};
+    TrackedRoot r = TrackedRoot::single(c.p, c.z, c.residual);
     if (c.is_real() && k + 1 < static_cast<int>(free.size()) &&
         roots.candidates[free[k + 1]].is_real()) {
       const Candidate& q = roots.candidates[free[k + 1]];
       r.has_partner = true;
-      if (q.p.real() > c.p.real()) r = TrackedRoot{q.p, q.z, true, c.p, c.z, q.residual};
+      if (q.p.real() > c.p.real()) r = TrackedRoot::real_pair(q.p, q.z, c.p, c.z, q.residual);
       else {
         r.partner = q.p;
         r.partner_z = q.z;

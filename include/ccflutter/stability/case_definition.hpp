@@ -54,6 +54,9 @@ enum class SolverKind {
 struct TrackingOptions {
   double min_confidence = 0.3;  ///< below this a step is halved locally
   int max_halvings = 6;         ///< then the point is flagged
+  /// Continuation step control: prediction error accepted per step, relative to the root's size
+  /// (stability/continuation.hpp). Smaller: more knots; events are the same to their tolerance.
+  double step_accuracy = 0.03;
 };
 
 struct CaseDefinition {

@@ -37,6 +37,18 @@ struct MinDamping {
   double required_structural_damping;
 };
 
+/// How the root locus of a case was computed (`run -v`, the benchmarks; not results).
+struct SolverCounts {
+  int knots = 0;              ///< continuation knots over the airspeed range
+  int start_steps = 0;        ///< density-continuation knots at the first airspeed
+  int rejected_steps = 0;     ///< continuation steps retried smaller
+  int eigen_steps = 0;        ///< steps taken by the eigen path (Newton could not continue)
+  int eigen_solves = 0;       ///< eigen solves of the state matrix in all
+  int newton_solves = 0;      ///< Newton solves of one root on the rational form
+  int event_evaluations = 0;  ///< roots evaluated between knots to refine the events
+  int transitions = 0;        ///< pairs that split into two real roots or joined
+};
+
 enum class CaseStatus { Ok, Failed };
 const char* to_string(CaseStatus s);
 
@@ -56,6 +68,7 @@ struct CaseResult {
   std::vector<Crossing> crossings;
   std::vector<MinDamping> min_damping;  ///< one per tracked mode
   std::vector<std::string> notes;       ///< what the run did that a reader must know
+  SolverCounts solver;                  ///< how the roots were computed
 };
 
 }  // namespace ccflutter::stability

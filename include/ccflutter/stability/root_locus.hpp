@@ -1,71 +1,111 @@
 #pragma once
 // The tracked root locus of a case: the modes followed from the in-vacuo modes (by a density
-// continuation at the first airspeed) along the airspeed sweep, with queries between grid points
-// for refining crossings and damping minima.
+// continuation at the first airspeed) along the airspeed range with their own step control
+// (continuation.hpp), then evaluated at the output airspeeds. The continuation knots depend only
+// on the first and last airspeed, never on the output grid, so everything found on them (the
+// crossings and minima of crossings.hpp) is the same for any output grid over the same range.
 
+#include <map>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "ccflutter/stability/aeroelastic_system.hpp"
+#include "ccflutter/stability/continuation.hpp"
 #include "ccflutter/stability/roots.hpp"
 #include "ccflutter/stability/tracking.hpp"
 
 namespace ccflutter::stability {
 
+/// Airspeed family of a model: T~(p; V) at the case density (deflated for an aircraft).
+class AirspeedFamily : public RootFamily {
+ public:
+  explicit AirspeedFamily(const AeroelasticModel& model);
+  RationalForm form(double velocity) const override;
+  RootSet roots(double velocity, const RationalForm& form) const override;
+
+ private:
+  const AeroelasticModel& model_;
+  std::optional<NeutralSubspace> neutral_;
+};
+
+/// Density family at one airspeed: T~(p; s) at density s^2 times the case density.
+class DensityFamily : public RootFamily {
+ public:
+  DensityFamily(const AeroelasticModel& model, double velocity);
+  RationalForm form(double s) const override;
+  RootSet roots(double s, const RationalForm& form) const override;
+
+ private:
+  const AeroelasticModel& model_;
+  std::optional<NeutralSubspace> neutral_;
+  double velocity_;
+};
+
+/// Every root of the state matrix at an airspeed with vectors in the form's coordinates.
+RootSet roots_in_form_coordinates(const ModalSystem& system, double velocity,
+                                  const std::optional<NeutralSubspace>& neutral,
+                                  const RationalForm& form);
+
 class RootLocus {
  public:
-  /// Track every mode over `velocities` (strictly increasing). Throws on invalid aerodynamics.
+  /// Track every mode over [velocities.front(), velocities.back()] and evaluate it at
+  /// `velocities` (strictly increasing). Throws on invalid aerodynamics or lost roots.
   RootLocus(const AeroelasticModel& model, std::vector<double> velocities);
 
   const std::vector<double>& velocities() const { return velocities_; }
+  /// The tracked roots at the output airspeeds.
   const std::vector<TrackState>& states() const { return states_; }
+  /// The continuation knots over the airspeed range (with slopes and zero_crossing_sign).
+  const std::vector<TrackState>& knots() const { return knots_; }
   const std::vector<std::string>& labels() const { return labels_; }
   const std::vector<double>& natural_frequencies() const { return natural_; }
   int tracked_modes() const { return static_cast<int>(labels_.size()); }
+  bool aircraft() const { return neutral_.has_value(); }
+  /// [rad/s] floor of root magnitudes (1e-3 of the lowest elastic frequency).
+  double scale() const { return scale_; }
 
-  /// The tracked root of `mode` at airspeed v, tracked from the grid point at or below v.
-  TrackedRoot at(int mode, double v) const;
+  /// The root of `mode` at v between knots k and k + 1 (with its slope dp/dV when `slopes`).
+  std::optional<TrackedRoot> at(std::size_t k, int mode, double v, bool slopes) const;
+  /// Knot interval containing v.
+  std::size_t interval(double v) const;
+  /// Where mode `mode` changes between oscillatory and real inside knot interval k; cached.
+  std::optional<double> transition(std::size_t k, int mode, double* center = nullptr) const;
 
-  /// All roots at airspeed v (for eigen residual checks and root-locus plots).
-  RootSet roots(double v) const { return eval_(v); }
+  /// All roots at airspeed v (the eigen path; vectors in form coordinates).
+  RootSet roots(double v) const;
+  /// The rational form at v.
+  RationalForm form(double v) const { return family_.form(v); }
+  /// The first airspeed's eigen solve (untracked unstable roots at the sweep start).
+  const RootSet& start_roots() const { return start_roots_; }
 
-  /// zero_crossing_sign() (roots.hpp) at airspeed v, and at grid point k: it changes exactly
-  /// where a real root crosses zero.
-  bool zero_crossing_sign(double v) const;
-  bool zero_crossing_sign_at(std::size_t k) const { return parity_[k]; }
+  /// Relative tolerance of refined events (crossings, minima, splits).
+  static constexpr double kEventTolerance = 1e-10;
+
+  /// Steps, eigen solves and evaluations so far (the start and the airspeed continuation).
+  ContinuationCounts counts() const;
+  const ContinuationCounts& start_counts() const { return start_counts_; }
 
  private:
-  /// From `prev` to airspeed v: Newton continuation of every tracked root on the rational form
-  /// when it is safe (reduced solver, all roots oscillatory, a confident unambiguous step),
-  /// else the full eigen solve with assignment and local step halving.
-  /// `mode` >= 0: only that mode's root is wanted (the others may stay at their prediction).
-  /// `eval`: all roots at parameter v, for the eigen path (airspeed, or density at the start).
-  TrackState step(const TrackState& prev, const TrackState* prev2, double v,
-                  const RationalForm& form, int mode, const RootEvaluator& eval) const;
-  std::optional<TrackState> newton_step(const TrackState& prev, const TrackState* prev2, double v,
-                                        const RationalForm& form, int only) const;
-  /// Roots from the eigensolver made accurate to rounding on the rational form.
-  void polish(TrackState& s, const RationalForm& form) const;
+  TrackState start_at_first_airspeed();
 
   const AeroelasticModel& model_;
   std::vector<double> velocities_;
   std::optional<NeutralSubspace> neutral_;
-  ModeTracker tracker_;
-  RootEvaluator eval_;
+  AirspeedFamily family_;
+  double scale_;
   std::vector<std::string> labels_;
   std::vector<double> natural_;
+  std::unique_ptr<Continuation> continuation_;
+  ContinuationCounts start_counts_;
+  std::vector<TrackState> knots_;
   std::vector<TrackState> states_;
-  std::vector<bool> parity_;
-  bool fast_;
+  RootSet start_roots_;
+  mutable std::map<std::pair<std::size_t, int>, std::optional<std::pair<double, double>>> transitions_;
 };
 
-/// Decades of density continuation at the first airspeed (from 10^-kContinuationDecades).
-constexpr int kContinuationDecades = 6;
-/// Newton continuation hands over to the eigen path when a root comes this close to the real
-/// axis (Im p <= k |p|: a pair may be about to split) or its mode shape changes this much.
-constexpr double kNewtonMinImag = 0.02;
-constexpr double kNewtonMinMac = 0.9;
-/// Step of the density continuation [decades].
-constexpr double kContinuationStep = 0.25;
+/// Continuation of the density at the first airspeed starts from 10^-6 of the case density.
+constexpr double kStartDensityFactor = 1e-6;
 
 }  // namespace ccflutter::stability

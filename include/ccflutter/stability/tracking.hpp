@@ -10,6 +10,7 @@
 
 #include <complex>
 #include <functional>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -19,14 +20,40 @@
 
 namespace ccflutter::stability {
 
+/// What a tracked mode's root is at one parameter value.
+enum class RootKind {
+  Oscillatory,  ///< a complex pair; p in the upper half plane
+  Real,         ///< one real root (its pair partner, if any, is not known)
+  RealPair,     ///< two real roots from a split pair: p the larger, partner the smaller
+};
+
 struct TrackedRoot {
   std::complex<double> p;     ///< reported root [rad/s]
-  Eigen::VectorXcd z;         ///< its modal part (unit norm)
+  Eigen::VectorXcd z;         ///< its vector (rational-form coordinates, unit norm)
   bool has_partner = false;   ///< a real pair from a split: the other real root below
   std::complex<double> partner;
-  Eigen::VectorXcd partner_z;  ///< modal part of the partner
-  double residual = 0.0;      ///< eigen residual of the reported root
+  Eigen::VectorXcd partner_z;  ///< vector of the partner
+  double residual = 0.0;      ///< rational_residual of the reported root (roots.hpp)
+  std::complex<double> dp = 0.0;        ///< d p / d t (continuation parameter)
+  std::complex<double> dpartner = 0.0;  ///< d partner / d t
+  bool has_derivative = false;          ///< dp (and dpartner) are known
+
+  /// One root (oscillatory or real), and a real pair (p the larger).
+  static TrackedRoot single(std::complex<double> p, Eigen::VectorXcd z, double residual = 0.0);
+  static TrackedRoot real_pair(std::complex<double> p, Eigen::VectorXcd z, std::complex<double> partner,
+                               Eigen::VectorXcd partner_z, double residual = 0.0);
+  RootKind kind() const;
+  /// Pair coordinates of an oscillatory root or a real pair: centre m = Re of the mean of the
+  /// two roots and discriminant d = ((p1 - p2) / 2)^2 (d < 0: complex), with their derivatives.
+  /// Smooth through a split, where p itself has a square-root singularity.
+  double center() const;
+  double discriminant() const;
+  double center_slope() const;
+  double discriminant_slope() const;
 };
+
+/// The roots of a pair from its coordinates: upper (or larger real) root first.
+std::pair<std::complex<double>, std::complex<double>> pair_roots(double center, double discriminant);
 
 struct TrackState {
   double t = 0.0;                   ///< continuation parameter value
@@ -34,6 +61,8 @@ struct TrackState {
   std::vector<double> confidence;   ///< per mode, 1 = unambiguous
   std::vector<int> flagged;         ///< per mode, 1 when the minimum step was reached ambiguous
   AirspeedNotes notes;
+  bool parity = false;              ///< zero_crossing_sign (roots.hpp) at t (airspeed knots)
+  bool eigen = false;               ///< reached by the eigen path
 };
 
 /// Roots of the system at a parameter value.
