@@ -64,9 +64,14 @@ class Progress {
     // -q silences progress, never errors: a failed case always gets its line with the reason.
     if (failed || (verbose_ && !quiet_)) {
       clear_line();
-      std::cerr << fmt::format("case {} {}: {} in {:.2f} s{}\n", p.index, p.id,
+      std::cerr << fmt::format("case {} {}: {} in {:.2f} s{}{}\n", p.index, p.id,
                                stability::to_string(r.status), seconds,
-                               r.message.empty() ? "" : " (" + r.message + ")");
+                               r.message.empty() ? "" : " (" + r.message + ")",
+                               r.status == stability::CaseStatus::Ok && verbose_
+                                   ? fmt::format(" [{} knots, {} eigen solves, {} eigen steps]",
+                                                 r.solver.knots, r.solver.eigen_solves,
+                                                 r.solver.eigen_steps)
+                                   : "");
     }
     if (quiet_) return;
     const auto now = std::chrono::steady_clock::now();
