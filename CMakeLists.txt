@@ -31,7 +31,8 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(fmt REQUIRED)
-find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(HDF5 REQUIRED COMPONENTS C HL)   # HL: H5DS dimension scales
+find_package(Spectra 1.0 REQUIRED CONFIG)     # libspectra-dev ships spectra-config.cmake
 find_package(SuiteSparseCholmod REQUIRED)   # cmake/FindSuiteSparseCholmod.cmake (no config shipped)
 find_package(OpenSSL REQUIRED)            # SHA-256 for case keys and file content hashes
 find_package(nlohmann_json 3 REQUIRED)   # JSON output (summary --json, modes --json, ...)
@@ -80,7 +81,8 @@ target_include_directories(ccflutter_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_include_directories(ccflutter_core SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(ccflutter_core
   PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp TBB::tbb ${HDF5_C_LIBRARIES} SuiteSparse::cholmod OpenSSL::Crypto)
+  PRIVATE yaml-cpp TBB::tbb ${HDF5_C_LIBRARIES} ${HDF5_C_HL_LIBRARIES} Spectra::Spectra
+          SuiteSparse::cholmod OpenSSL::Crypto)
 target_compile_definitions(ccflutter_core PRIVATE ${HDF5_DEFINITIONS})
 if(CCFLUTTER_MPI)
   find_package(MPI REQUIRED COMPONENTS C)

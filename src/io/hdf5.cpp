@@ -11,6 +11,8 @@
 
 #include "ccflutter/core/error.hpp"
 
+#include <H5DSpublic.h>
+
 namespace ccflutter::io::h5 {
 
 namespace {
@@ -574,63 +576,14 @@ Table Dataset::read_table() const {
 }
 
 void Dataset::make_dimension_scale(const std::string& name) const {
-  // As H5DSset_scale (hdf5_hl): NUL-terminated ASCII strings, size = length + 1.
-  for (const auto& [attr, text] :
-       {std::pair<std::string, std::string>{"CLASS", "DIMENSION_SCALE"}, {"NAME", name}}) {
-    Handle t(H5Tcopy(H5T_C_S1));
-    H5Tset_size(t.get(), text.size() + 1);
-    H5Tset_strpad(t.get(), H5T_STR_NULLTERM);
-    write_scalar_attribute(*this, attr, t.get(), t.get(), text.c_str());
-  }
+  if (H5DSset_scale(id(), name.c_str()) < 0) fail("cannot make a dimension scale");
 }
-
-namespace {
-// The REFERENCE_LIST element of hdf5_hl (H5DS.c: ds_list_t).
-struct ScaleReference {
-  hobj_ref_t ref;
-  unsigned int dim_idx;
-};
-
-hobj_ref_t reference_to(const Object& o) {
-  hobj_ref_t ref{};
-  if (H5Rcreate(&ref, o.id(), ".", H5R_OBJECT, -1) < 0) o.fail("cannot make an object reference");
-  return ref;
-}
-
-void write_dimension_list(const Dataset& d, hobj_ref_t scale, unsigned dim) {
-  const std::size_t rank = d.shape().size();
-  if (dim >= rank) d.fail(fmt::format("no dimension {} to attach a scale to", dim));
-  std::vector<hvl_t> list(rank, hvl_t{0, nullptr});
-  list[dim] = hvl_t{1, &scale};
-  Handle type(H5Tvlen_create(H5T_STD_REF_OBJ));
-  const hsize_t n = rank;
-  Handle space(H5Screate_simple(1, &n, nullptr));
-  Handle attr(
-      H5Acreate2(d.id(), "DIMENSION_LIST", type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT));
-  if (!attr || H5Awrite(attr.get(), type.get(), list.data()) < 0)
-    d.fail("cannot write attribute 'DIMENSION_LIST'");
-}
-}  // namespace
 
 void Dataset::attach_as_scale(const std::vector<const Dataset*>& datasets, unsigned dim) const {
-  const hobj_ref_t self = reference_to(*this);
-  std::vector<ScaleReference> refs(datasets.size());
-  std::memset(refs.data(), 0, refs.size() * sizeof(ScaleReference));  // padding is written too
-  for (std::size_t k = 0; k < datasets.size(); ++k) {
-    write_dimension_list(*datasets[k], self, dim);
-    refs[k].ref = reference_to(*datasets[k]);
-    refs[k].dim_idx = dim;
+  for (const Dataset* d : datasets) {
+    if (dim >= d->shape().size()) d->fail(fmt::format("no dimension {} to attach a scale to", dim));
+    if (H5DSattach_scale(d->id(), id(), dim) < 0) d->fail("cannot attach the dimension scale " + path());
   }
-  if (refs.empty()) return;
-  Handle type(H5Tcreate(H5T_COMPOUND, sizeof(ScaleReference)));
-  H5Tinsert(type.get(), "dataset", offsetof(ScaleReference, ref), H5T_STD_REF_OBJ);
-  H5Tinsert(type.get(), "dimension", offsetof(ScaleReference, dim_idx), H5T_NATIVE_INT);
-  const hsize_t n = refs.size();
-  Handle space(H5Screate_simple(1, &n, nullptr));
-  Handle attr(
-      H5Acreate2(id(), "REFERENCE_LIST", type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT));
-  if (!attr || H5Awrite(attr.get(), type.get(), refs.data()) < 0)
-    fail("cannot write attribute 'REFERENCE_LIST'");
 }
 
 // ---------------------------------------------------------------------------------- Group

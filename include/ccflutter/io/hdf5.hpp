@@ -120,10 +120,9 @@ class Dataset : public Object {
   /// wider ones as Double), in member order.
   Table read_table() const;
 
-  /// Make this dataset a dimension scale (what H5DSset_scale does: attributes CLASS and NAME).
+  /// Make this dataset a dimension scale (H5DSset_scale of the HDF5 high-level library).
   void make_dimension_scale(const std::string& name) const;
-  /// Attach this scale to dimension `dim` of each of `datasets` (what H5DSattach_scale does,
-  /// for datasets that have no scale yet): DIMENSION_LIST on them, REFERENCE_LIST here.
+  /// Attach this scale to dimension `dim` of each of `datasets` (H5DSattach_scale).
   void attach_as_scale(const std::vector<const Dataset*>& datasets, unsigned dim) const;
 
  private:
