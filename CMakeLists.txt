@@ -32,21 +32,25 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(fmt REQUIRED)
-find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(HDF5 REQUIRED COMPONENTS C HL)   # HL: H5DS dimension scales
+find_package(Spectra 1.0 REQUIRED CONFIG)     # libspectra-dev ships spectra-config.cmake
 # Start-up time (issue 14): Debian's libhdf5.so needs libcurl (its read-only S3 driver) and with
 # it TLS, Kerberos and LDAP: 29 of the 54 shared libraries the executable loaded, about half of
 # what `ccflutter validate` cost. Debian's static archive links only the drivers ccflutter uses.
 option(CCFLUTTER_STATIC_HDF5 "Link Debian's static libhdf5 (faster start-up)" ON)
-set(CCFLUTTER_HDF5_LIBRARIES ${HDF5_C_LIBRARIES})
+set(CCFLUTTER_HDF5_LIBRARIES ${HDF5_C_HL_LIBRARIES} ${HDF5_C_LIBRARIES})
 if(CCFLUTTER_STATIC_HDF5)
   list(GET HDF5_C_LIBRARIES 0 hdf5_first_library)
   get_filename_component(hdf5_library_dir ${hdf5_first_library} DIRECTORY)
   find_library(CCFLUTTER_HDF5_STATIC NAMES libhdf5_serial.a libhdf5.a
                HINTS ${hdf5_library_dir} ${hdf5_library_dir}/.. NO_DEFAULT_PATH)
+  # the high-level library too (H5DS), else the shared libhdf5_hl.so brings the shared libhdf5
+  find_library(CCFLUTTER_HDF5_HL_STATIC NAMES libhdf5_serial_hl.a libhdf5_hl.a
+               HINTS ${hdf5_library_dir} ${hdf5_library_dir}/.. NO_DEFAULT_PATH)
   find_library(CCFLUTTER_SZ NAMES sz)
   find_library(CCFLUTTER_Z NAMES z)
-  if(CCFLUTTER_HDF5_STATIC AND CCFLUTTER_SZ AND CCFLUTTER_Z)
-    set(CCFLUTTER_HDF5_LIBRARIES ${CCFLUTTER_HDF5_STATIC} ${CCFLUTTER_SZ} ${CCFLUTTER_Z}
+  if(CCFLUTTER_HDF5_STATIC AND CCFLUTTER_HDF5_HL_STATIC AND CCFLUTTER_SZ AND CCFLUTTER_Z)
+    set(CCFLUTTER_HDF5_LIBRARIES ${CCFLUTTER_HDF5_HL_STATIC} ${CCFLUTTER_HDF5_STATIC} ${CCFLUTTER_SZ} ${CCFLUTTER_Z}
         ${CMAKE_DL_LIBS} m)
   endif()
 endif()
@@ -132,7 +136,8 @@ target_include_directories(ccflutter_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_include_directories(ccflutter_core SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(ccflutter_core
   PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp TBB::tbb ${CCFLUTTER_HDF5_LIBRARIES} SuiteSparse::cholmod OpenSSL::Crypto)
+  PRIVATE yaml-cpp TBB::tbb ${CCFLUTTER_HDF5_LIBRARIES} Spectra::Spectra
+          SuiteSparse::cholmod OpenSSL::Crypto)
 target_compile_definitions(ccflutter_core PRIVATE ${HDF5_DEFINITIONS})
 if(CCFLUTTER_MPI)
   find_package(MPI REQUIRED COMPONENTS C)
@@ -195,6 +200,21 @@ if(CCFLUTTER_TESTS)
                    $<TARGET_FILE:ccflutter> ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties("regression: reduced paper studies equal their baselines"
                        PROPERTIES TIMEOUT 900)
+  # Outcome tables and design plots (issue 15): pandas reads `ccflutter table` and its numbers
+  # equal `summary --json` for the regression baselines and a fresh run; plot_design.py draws
+  # every kind of plot with the case ids beside it.
+  add_test(NAME "scripts: ccflutter table loads in pandas and equals summary --json"
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/test_outcome_tables.py
+                   $<TARGET_FILE:ccflutter>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests/regression/baselines/reg_fig06_cantilever_high_blowing.h5
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests/regression/baselines/reg_fig10_aircraft_sweep_at_cg.h5
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests/regression/baselines/reg_r09_static_stability.h5
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests/regression/studies/reg_fig10_aircraft_sweep_at_cg.yaml
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  add_test(NAME "scripts: plot_design.py draws trend, map, search, boundary and envelope plots"
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/test_plot_design.py
+                   $<TARGET_FILE:ccflutter> ${CMAKE_CURRENT_SOURCE_DIR}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   add_test(NAME "scripts: plot_study.py draws every plot of a result file"
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/test_plot_study.sh
                    ${CMAKE_CURRENT_SOURCE_DIR}/tests/regression/baselines/reg_fig10_aircraft_sweep_at_cg.h5

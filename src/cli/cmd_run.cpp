@@ -16,6 +16,7 @@
 #include "commands.hpp"
 #include "process.hpp"
 #include "ccflutter/io/files.hpp"
+#include "ccflutter/study/adaptive.hpp"
 #include "ccflutter/study/mpi_runner.hpp"
 #include "ccflutter/study/plan_checks.hpp"
 #include "ccflutter/study/runner.hpp"
@@ -53,9 +54,14 @@ class Progress {
     // -q silences progress, never errors: a failed case always gets its line with the reason.
     if (failed || (verbose_ && !quiet_)) {
       clear_line();
-      std::cerr << fmt::format("case {} {}: {} in {:.2f} s{}\n", p.index, p.id,
+      std::cerr << fmt::format("case {} {}: {} in {:.2f} s{}{}\n", p.index, p.id,
                                stability::to_string(r.status), seconds,
-                               r.message.empty() ? "" : " (" + r.message + ")");
+                               r.message.empty() ? "" : " (" + r.message + ")",
+                               r.status == stability::CaseStatus::Ok && verbose_
+                                   ? fmt::format(" [{} knots, {} eigen solves, {} eigen steps]",
+                                                 r.solver.knots, r.solver.eigen_solves,
+                                                 r.solver.eigen_steps)
+                                   : "");
     }
     if (quiet_) return;
     const auto now = std::chrono::steady_clock::now();
@@ -199,12 +205,27 @@ int run(const RunArgs& a, const std::string& command_line) {
   if (!a.shard.empty()) parse_shard(a.shard, o);
   study::check_run_outputs(loaded, o, !a.dry_run);
   check_outputs(a, o, loaded, !a.dry_run);
-  const auto plan = study::plan_study(loaded, o, cache, &o.study_key);
-  // Cases of this shard that will fail for a reason the config shows (study/plan_checks.hpp).
+  // search: and refine: studies plan round by round (study/adaptive.hpp): the dry run shows round 1
+  const bool adaptive = loaded.study.adaptive != nullptr;
+  if (adaptive) {  // the study key of its sweep (merge compares the shards'); no cache look-ups
+    study::RunOptions keys_only = o;
+    keys_only.cache_dir.clear();
+    study::plan_study(loaded, keys_only, cache, &o.study_key);
+  }
+  const auto plan = adaptive ? study::plan_adaptive(loaded, o, cache)
+                             : study::plan_study(loaded, o, cache, &o.study_key);
+  // Cases of this shard that will fail for a reason the config shows (study/plan_checks.hpp); of
+  // a search or refine study, the sweep's cases its evaluations are made from.
   std::vector<study::CaseProblem> problems;
-  for (const auto& p : plan)
-    if (auto problem = study::case_problem(loaded.study.cases.at(p.index), loaded.configs.at(p.index)))
-      problems.push_back(std::move(*problem));
+  if (adaptive) {
+    for (std::size_t i = 0; i < loaded.study.cases.size(); ++i)
+      if (auto problem = study::case_problem(loaded.study.cases[i], loaded.configs[i]))
+        problems.push_back(std::move(*problem));
+  } else {
+    for (const auto& p : plan)
+      if (auto problem = study::case_problem(loaded.study.cases.at(p.index), loaded.configs.at(p.index)))
+        problems.push_back(std::move(*problem));
+  }
 
   if (a.dry_run) {
     int to_run = 0;
@@ -214,6 +235,7 @@ int run(const RunArgs& a, const std::string& command_line) {
     }
     std::cout << fmt::format("{} cases: {} to run, {} cached\n", plan.size(), to_run,
                              plan.size() - to_run);
+    if (adaptive) std::cout << "(the first round of a search/refine study: later rounds follow from its outcomes)\n";
     if (!problems.empty()) study::throw_plan_problems(problems, plan.size());  // exit 2
     return kOk;
   }
@@ -236,8 +258,11 @@ int run(const RunArgs& a, const std::string& command_line) {
     progress.finished(p, r, s);
   };
   observer.warning = [&](const std::string& w) { progress.warning(w); };
-  const auto report = coordinator ? coordinator->run(loaded, plan, o, stop_flag(), observer)
-                                  : study::run_study(loaded, plan, o, stop_flag(), observer);
+  if (adaptive && coordinator && !a.quiet)
+    std::cerr << "warning: a search/refine study runs its rounds with threads on rank 0\n";
+  const auto report = adaptive      ? study::run_adaptive(loaded, o, cache, stop_flag(), observer)
+                      : coordinator ? coordinator->run(loaded, plan, o, stop_flag(), observer)
+                                    : study::run_study(loaded, plan, o, stop_flag(), observer);
   progress.end();
   if (!a.quiet)
     std::cerr << fmt::format("{} cases: {} computed, {} cached, {} failed{} -> {}\n", report.cases,
