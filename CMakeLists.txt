@@ -47,15 +47,54 @@ if(CCFLUTTER_STATIC_HDF5)
   # the high-level library too (H5DS), else the shared libhdf5_hl.so brings the shared libhdf5
   find_library(CCFLUTTER_HDF5_HL_STATIC NAMES libhdf5_serial_hl.a libhdf5_hl.a
                HINTS ${hdf5_library_dir} ${hdf5_library_dir}/.. NO_DEFAULT_PATH)
-  find_library(CCFLUTTER_SZ NAMES sz)
-  find_library(CCFLUTTER_Z NAMES z)
-  if(CCFLUTTER_HDF5_STATIC AND CCFLUTTER_HDF5_HL_STATIC AND CCFLUTTER_SZ AND CCFLUTTER_Z)
-    set(CCFLUTTER_HDF5_LIBRARIES ${CCFLUTTER_HDF5_HL_STATIC} ${CCFLUTTER_HDF5_STATIC} ${CCFLUTTER_SZ} ${CCFLUTTER_Z}
-        ${CMAKE_DL_LIBS} m)
+  find_library(CCFLUTTER_SZ_A NAMES libsz.a sz)
+  find_library(CCFLUTTER_AEC_A NAMES libaec.a aec)
+  find_library(CCFLUTTER_Z_A NAMES libz.a z)
+  if(CCFLUTTER_HDF5_STATIC AND CCFLUTTER_HDF5_HL_STATIC AND CCFLUTTER_SZ_A AND CCFLUTTER_AEC_A AND CCFLUTTER_Z_A)
+    set(CCFLUTTER_HDF5_LIBRARIES ${CCFLUTTER_HDF5_HL_STATIC} ${CCFLUTTER_HDF5_STATIC} ${CCFLUTTER_SZ_A}
+        ${CCFLUTTER_AEC_A} ${CCFLUTTER_Z_A} ${CMAKE_DL_LIBS} m)
   endif()
+endif()
+# The same for yaml-cpp, CHOLMOD (with AMD, CAMD, COLAMD, CCOLAMD, SuiteSparse_config, the
+# reference LAPACK and BLAS and GCC's Fortran and OpenMP run-times) and OpenSSL's libcrypto:
+# Debian's static archives. 11 fewer shared libraries to map and relocate: `ccflutter --version`
+# 18.4 -> 11.7 ms and `validate configs/baseline.yaml` 30.7 -> 23.7 ms CPU (perf stat -r 10,
+# loaded machine). Debian ships no libmetis.a: METIS stays shared. A missing archive falls back
+# to the shared library.
+option(CCFLUTTER_STATIC_LIBS "Link Debian's static yaml-cpp, CHOLMOD and libcrypto (faster start-up)" ON)
+set(CCFLUTTER_YAML_LIBRARIES yaml-cpp)
+set(CCFLUTTER_CHOLMOD_LIBRARIES SuiteSparse::cholmod)
+if(CCFLUTTER_STATIC_LIBS)
+  find_library(CCFLUTTER_YAML_STATIC NAMES libyaml-cpp.a)
+  if(CCFLUTTER_YAML_STATIC)
+    set(CCFLUTTER_YAML_LIBRARIES ${CCFLUTTER_YAML_STATIC})
+  endif()
+  set(cholmod_archives)
+  set(cholmod_complete TRUE)
+  foreach(name cholmod amd camd colamd ccolamd suitesparseconfig metis lapack blas gfortran quadmath gomp)
+    if(name STREQUAL "metis")
+      find_library(CCFLUTTER_LIB_${name} NAMES metis libmetis.so.5)
+    else()
+      find_library(CCFLUTTER_LIB_${name} NAMES lib${name}.a HINTS ${CMAKE_CXX_IMPLICIT_LINK_DIRECTORIES})
+    endif()
+    if(NOT CCFLUTTER_LIB_${name})
+      set(cholmod_complete FALSE)
+    endif()
+    list(APPEND cholmod_archives ${CCFLUTTER_LIB_${name}})
+  endforeach()
+  if(cholmod_complete)
+    find_package(Threads REQUIRED)
+    set(CCFLUTTER_CHOLMOD_LIBRARIES ${cholmod_archives} Threads::Threads ${CMAKE_DL_LIBS} m)
+  endif()
+  find_library(CCFLUTTER_CRYPTO_A NAMES libcrypto.a)
 endif()
 find_package(SuiteSparseCholmod REQUIRED)   # cmake/FindSuiteSparseCholmod.cmake (no config shipped)
 find_package(OpenSSL REQUIRED)            # SHA-256 for case keys and file content hashes
+set(CCFLUTTER_CRYPTO_LIBRARIES OpenSSL::Crypto)
+if(CCFLUTTER_STATIC_LIBS AND CCFLUTTER_CRYPTO_A)
+  find_package(Threads REQUIRED)
+  set(CCFLUTTER_CRYPTO_LIBRARIES ${CCFLUTTER_CRYPTO_A} Threads::Threads ${CMAKE_DL_LIBS})
+endif()
 find_package(nlohmann_json 3 REQUIRED)   # JSON output (summary --json, modes --json, ...)
 
 if(CCFLUTTER_SANITIZE)
@@ -124,7 +163,7 @@ target_compile_options(ccflutter_mpi PRIVATE -Wall -Wextra)
 target_include_directories(ccflutter_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(ccflutter_mpi SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(ccflutter_mpi PRIVATE Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
-                      yaml-cpp TBB::tbb)
+                      ${CCFLUTTER_YAML_LIBRARIES} TBB::tbb)
 
 add_library(ccflutter_core STATIC ${CCFLUTTER_CORE_SOURCES}
             ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp ${ccflutter_numerics_cpp}
@@ -136,8 +175,9 @@ target_include_directories(ccflutter_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_include_directories(ccflutter_core SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(ccflutter_core
   PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp TBB::tbb ${CCFLUTTER_HDF5_LIBRARIES} Spectra::Spectra
-          SuiteSparse::cholmod OpenSSL::Crypto)
+  PRIVATE ${CCFLUTTER_YAML_LIBRARIES} TBB::tbb ${CCFLUTTER_HDF5_LIBRARIES} Spectra::Spectra
+          ${CCFLUTTER_CHOLMOD_LIBRARIES} ${CCFLUTTER_CRYPTO_LIBRARIES})
+target_include_directories(ccflutter_core SYSTEM PRIVATE ${SuiteSparseCholmod_INCLUDE_DIR})
 target_compile_definitions(ccflutter_core PRIVATE ${HDF5_DEFINITIONS})
 if(CCFLUTTER_MPI)
   find_package(MPI REQUIRED COMPONENTS C)
@@ -160,11 +200,11 @@ if(CCFLUTTER_FUZZ_CLI)
   add_executable(fuzz_cli fuzz/fuzz_cli.cpp ${fuzz_cli_sources})
   target_compile_options(fuzz_cli PRIVATE -fsanitize=fuzzer)
   target_link_options(fuzz_cli PRIVATE -fsanitize=fuzzer)
-  target_link_libraries(fuzz_cli PRIVATE ccflutter::core CLI11::CLI11 yaml-cpp nlohmann_json::nlohmann_json)
+  target_link_libraries(fuzz_cli PRIVATE ccflutter::core CLI11::CLI11 ${CCFLUTTER_YAML_LIBRARIES} nlohmann_json::nlohmann_json)
   target_compile_definitions(fuzz_cli PRIVATE CCFLUTTER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 endif()
 target_compile_options(ccflutter PRIVATE -Wall -Wextra)
-target_link_libraries(ccflutter PRIVATE ccflutter::core CLI11::CLI11 yaml-cpp nlohmann_json::nlohmann_json)
+target_link_libraries(ccflutter PRIVATE ccflutter::core CLI11::CLI11 ${CCFLUTTER_YAML_LIBRARIES} nlohmann_json::nlohmann_json)
 
 if(CCFLUTTER_TESTS)
   find_package(Catch2 2 REQUIRED)
@@ -182,7 +222,7 @@ if(CCFLUTTER_TESTS)
     if(layer_tests)
       add_executable(test_${layer} ${layer_tests})
       target_compile_options(test_${layer} PRIVATE -Wall -Wextra)
-      target_link_libraries(test_${layer} PRIVATE ccflutter_test_main yaml-cpp TBB::tbb nlohmann_json::nlohmann_json
+      target_link_libraries(test_${layer} PRIVATE ccflutter_test_main ${CCFLUTTER_YAML_LIBRARIES} TBB::tbb nlohmann_json::nlohmann_json
                             ${CCFLUTTER_HDF5_LIBRARIES})
       target_include_directories(test_${layer} SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
       add_dependencies(test_${layer} ccflutter)
@@ -278,6 +318,6 @@ if(CCFLUTTER_FUZZ)
   target_compile_options(fuzz_config PRIVATE ${fuzz_flags} -fno-omit-frame-pointer -g1)
   target_link_options(fuzz_config PRIVATE ${fuzz_flags})
   target_link_libraries(fuzz_config PRIVATE Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
-                        yaml-cpp OpenSSL::Crypto)
+                        ${CCFLUTTER_YAML_LIBRARIES} ${CCFLUTTER_CRYPTO_LIBRARIES})
   target_compile_definitions(fuzz_config PRIVATE CCFLUTTER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 endif()

@@ -6,9 +6,11 @@
 #include <filesystem>
 #include <functional>
 #include <optional>
+#include <string_view>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <openssl/crypto.h>
 #include <openssl/evp.h>
 
 #include "ccflutter/core/atmosphere.hpp"
@@ -36,15 +38,37 @@ void Diagnostics::throw_if_any() const {
   if (!list_.empty()) throw InputError(list_);
 }
 
-std::string sha256_hex(const std::string& bytes) {
+namespace {
+
+/// SHA-256 of OpenSSL's default provider, fetched once. Start-up time (issue 14): OpenSSL 3
+/// reads openssl.cnf on first use and EVP_sha256() fetches the algorithm again per digest; a
+/// content hash needs neither the system's configuration nor the repeated fetch.
+const EVP_MD* sha256_algorithm() {
+  static const EVP_MD* const md = [] {
+    OPENSSL_init_crypto(OPENSSL_INIT_NO_LOAD_CONFIG, nullptr);
+    const EVP_MD* fetched = EVP_MD_fetch(nullptr, "SHA256", nullptr);
+    return fetched ? fetched : EVP_sha256();
+  }();
+  return md;
+}
+
+std::string sha256_of(std::string_view bytes) {
   unsigned char digest[EVP_MAX_MD_SIZE];
   unsigned int length = 0;
-  if (EVP_Digest(bytes.data(), bytes.size(), digest, &length, EVP_sha256(), nullptr) != 1)
+  if (EVP_Digest(bytes.data(), bytes.size(), digest, &length, sha256_algorithm(), nullptr) != 1)
     throw Error("SHA-256 failed");
-  std::string hex;
-  for (unsigned int i = 0; i < length; ++i) hex += fmt::format("{:02x}", digest[i]);
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string hex(2 * length, '0');
+  for (unsigned int i = 0; i < length; ++i) {
+    hex[2 * i] = kHex[digest[i] >> 4];
+    hex[2 * i + 1] = kHex[digest[i] & 15];
+  }
   return hex;
 }
+
+}  // namespace
+
+std::string sha256_hex(const std::string& bytes) { return sha256_of(bytes); }
 
 namespace {
 
@@ -872,7 +896,7 @@ std::shared_ptr<const aero::AirfoilTable> cached_table(const std::string& folder
     const std::string_view body(bytes.data(), bytes.size() - 128);
     if (std::string_view(bytes).substr(bytes.size() - 128, 64) != hash ||
         std::string_view(bytes).substr(bytes.size() - 64) !=
-            sha256_hex(bytes.substr(0, bytes.size() - 64)))
+            sha256_of(std::string_view(bytes).substr(0, bytes.size() - 64)))
       return nullptr;
     auto table = aero::decode_table(body);
     if (!table || !table->problems().empty()) return nullptr;

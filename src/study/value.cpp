@@ -1,5 +1,9 @@
 #include "ccflutter/study/value.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -220,22 +224,47 @@ std::string read_file(const std::string& path) {
 }
 
 std::string read_file(const std::string& path, std::size_t max_bytes) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw IoError(fmt::format("cannot read '{}': is a directory, not a file", path));
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(fmt::format("cannot open '{}': {}", path, std::strerror(errno)));
-  // Read in blocks up to the limit: a device such as /dev/zero has no size and no end.
+  const auto too_large = [&] {
+    return IoError(fmt::format("'{}' is too large to be a config, study or airfoil table "
+                               "(more than {} MiB)",
+                               path, max_bytes >> 20));
+  };
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw IoError(fmt::format("cannot open '{}': {}", path, std::strerror(errno)));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) throw IoError(fmt::format("cannot read '{}': {}", path, std::strerror(errno)));
+  if (S_ISDIR(st.st_mode)) throw IoError(fmt::format("cannot read '{}': is a directory, not a file", path));
+  // A regular file is read in one piece of its size (refused at once if too large), then to its
+  // end in case it grew; a pipe or a device such as /dev/zero has no size and maybe no end: read
+  // in blocks up to the limit.
   std::string text;
-  char block[1 << 16];
-  while (in.read(block, sizeof block) || in.gcount() > 0) {
-    text.append(block, static_cast<std::size_t>(in.gcount()));
-    if (text.size() > max_bytes)
-      throw IoError(fmt::format("'{}' is too large to be a config, study or airfoil table "
-                                "(more than {} MiB)",
-                                path, max_bytes >> 20));
+  const auto read_some = [&](char* into, std::size_t n) {
+    for (;;) {
+      const ssize_t got = ::read(fd, into, n);
+      if (got >= 0) return static_cast<std::size_t>(got);
+      if (errno != EINTR) throw IoError(fmt::format("cannot read '{}': {}", path, std::strerror(errno)));
+    }
+  };
+  std::size_t used = 0;
+  if (S_ISREG(st.st_mode)) {
+    if (static_cast<std::uintmax_t>(st.st_size) > max_bytes) throw too_large();
+    text.resize(static_cast<std::size_t>(st.st_size));
+    while (used < text.size()) {
+      const std::size_t got = read_some(text.data() + used, text.size() - used);
+      if (got == 0) break;  // shrank while read
+      used += got;
+    }
+    text.resize(used);
   }
-  if (in.bad()) throw IoError(fmt::format("cannot read '{}'", path));
+  char block[1 << 16];
+  while (const std::size_t got = read_some(block, sizeof block)) {
+    text.append(block, got);
+    if (text.size() > max_bytes) throw too_large();
+  }
   return text;
 }
 
