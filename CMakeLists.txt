@@ -236,6 +236,7 @@ if(CCFLUTTER_FUZZ)
   add_executable(fuzz_config fuzz/fuzz_config.cpp
     src/core/error.cpp src/core/units.cpp src/core/atmosphere.cpp
     src/study/value.cpp src/study/config.cpp src/study/study.cpp src/study/loader.cpp
+    src/study/adaptive_spec.cpp src/io/outcome_table.cpp src/stability/case_result.cpp
     src/aero/airfoil_table.cpp)
   target_compile_features(fuzz_config PRIVATE cxx_std_17)
   target_include_directories(fuzz_config PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)

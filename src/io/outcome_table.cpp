@@ -5,6 +5,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <regex>
 #include <set>
 
 #include <fmt/format.h>
@@ -13,6 +14,15 @@
 #include "ccflutter/core/atmosphere.hpp"
 
 namespace ccflutter::io {
+
+// A YAML scalar that is a plain decimal number (no units, no expression); declared in
+// result_file.hpp. Here, not there, so that the config loader links without HDF5 (fuzz_config).
+std::optional<double> plain_number(const std::string& yaml_text) {
+  static const std::regex number(R"([+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?)");
+  if (!std::regex_match(yaml_text, number)) return std::nullopt;
+  return std::strtod(yaml_text.c_str(), nullptr);
+}
+
 
 // File-local helpers in a named namespace: the unity build joins sources into one translation unit.
 namespace outcome_rows {

@@ -12,7 +12,6 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <regex>
 #include <set>
 
 #include <fmt/format.h>
@@ -663,12 +662,6 @@ std::string utc_now() {
   char text[32];
   std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return text;
-}
-
-std::optional<double> plain_number(const std::string& yaml_text) {
-  static const std::regex number(R"([+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?)");
-  if (!std::regex_match(yaml_text, number)) return std::nullopt;
-  return std::strtod(yaml_text.c_str(), nullptr);
 }
 
 }  // namespace ccflutter::io
