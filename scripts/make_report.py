@@ -64,6 +64,9 @@ class Case:
         self.eigenvalue = group["eigenvalue"][()]
         self.flagged = np.asarray(group["tracking_flagged"][()]) if "tracking_flagged" in group else None
         self.notes = [text(n) for n in group["notes"][()]] if "notes" in group else []
+        # Continuation steps where Newton on T(p) failed or was not acceptable and the full
+        # state-matrix eigensolver gave the roots (solver fallback; absent in older files).
+        self.eigen_steps = int(a.get("solver_eigen_steps", 0))
         self.crossings = [
             dict(mode=text(r["mode"]), kind=text(r["kind"]), velocity=float(r["velocity"]) * scale,
                  frequency=float(r["frequency"]), at_start=bool(r["at_sweep_start"]))
@@ -113,6 +116,9 @@ class Case:
                         out.append("%s tracking ambiguous at %d airspeed(s), %s to %s (tracking_flagged)"
                                    % (mode, k.size, fv(self.velocity[k[0]]), fv(self.velocity[k[-1]])))
         out += ["note: " + n for n in self.notes]
+        if self.eigen_steps > 0:
+            out.append("solver fallback: %d continuation step(s) solved by the full eigensolver "
+                       "(solver_eigen_steps)" % self.eigen_steps)
         return out
 
 
@@ -1007,7 +1013,7 @@ def provenance_section(results):
         lines.append("")
     flagged = ["%s: %s" % (c.name, "; ".join(c.flags(c.labels)))
                for st in results.studies.values() for c in st.cases.values() if c.ok() and c.flags(c.labels)]
-    lines += ["Cases with flagged tracking or notes (tracking_flagged, notes): %s" % ("none" if not flagged else ""), ""]
+    lines += ["Cases with flagged tracking, notes or solver fallbacks (tracking_flagged, notes, solver_eigen_steps): %s" % ("none" if not flagged else ""), ""]
     lines += ["- " + f for f in flagged] + ([""] if flagged else [])
     return lines
 

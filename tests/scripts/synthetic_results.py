@@ -32,6 +32,7 @@ class Case:
         self.least = {}       # mode -> least damping (overrides the curve's minimum)
         self.status, self.message = "ok", ""
         self.notes, self.flagged = [], {}  # flagged: mode -> indices of flagged airspeeds
+        self.eigen_steps = None  # solver_eigen_steps attribute (None: not written)
         self.git_commit = self.software_version = None  # None: the file's
         self.config = {"units": "US", "wing": {"sweep": sweep,
                                                "blowing": blowing or {"schedule": "constant_pressure_ratio", "cmu_mach2": 0.004}},
@@ -82,6 +83,8 @@ def write_case(g, c, index, commit, version):
     a["status"], a["message"], a["units"] = c.status, c.message, "US"
     a["software_version"] = c.software_version or version
     a["git_commit"] = c.git_commit or commit
+    if c.eigen_steps is not None:
+        a["solver_eigen_steps"] = c.eigen_steps
     g["config_yaml"] = np.bytes_(yaml.safe_dump(c.config).encode())
     v = c.velocity if c.status == "ok" else np.zeros(0)
     labels = c.labels if c.status == "ok" else []

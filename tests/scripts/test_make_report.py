@@ -372,7 +372,7 @@ def test_reasons_and_flags(root):
     # A reproduced claim prints no reason.
     text, js = report_of(syn.nominal(), root, "nominal")
     expect(all(not c["reasons"] for c in js["claims"]), "nominal: no reasons")
-    expect("none" in text.split("Cases with flagged tracking or notes")[1][:40], "nominal: no flagged cases")
+    expect("none" in text.split("Cases with flagged tracking, notes or solver fallbacks")[1][:80], "nominal: no flagged cases")
     # Flagged tracking of 1B in the case R2 rests on: named, with the verdict without it.
     S = syn.nominal()
     S.case(F06, UNBLOWN).flagged = {"1B": [10, 11, 12]}
@@ -384,6 +384,17 @@ def test_reasons_and_flags(root):
     expect("without the checks that use them the verdict would be **no data**" in text, "R2 flag effect stated")
     r1 = claim_json(js, "R1")
     expect(r1["verdict_without_flagged"] == D and "note: airfoil table lookups clamped" in text, "R1 note named, effect no data")
+    # A solver fallback in the case R2 rests on is named like flagged tracking; none is not.
+    S = syn.nominal()
+    S.case(F06, UNBLOWN).eigen_steps = 0
+    text, js = report_of(S, root, "no_fallback")
+    expect(claim_json(js, "R2")["verdict_without_flagged"] == R and "solver fallback:" not in text,
+           "R2 with solver_eigen_steps = 0: not flagged")
+    S.case(F06, UNBLOWN).eigen_steps = 2
+    text, js = report_of(S, root, "fallback")
+    r2 = claim_json(js, "R2")
+    expect(r2["verdict"] == R and r2["verdict_without_flagged"] == D, "R2 fallback: verdict %s, without flagged %s" % (r2["verdict"], r2["verdict_without_flagged"]))
+    expect("fig06_cantilever_high_blowing/unblown_pitch_rate: solver fallback: 2 continuation step(s)" in text, "R2 fallback case named")
     # Another build's case (from the cache) is named.
     S = syn.nominal()
     S.case(F09, "sweep=0").git_commit = "f" * 40
