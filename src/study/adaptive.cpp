@@ -85,6 +85,7 @@ class Evaluator {
     std::vector<std::optional<io::ResultCase>> out(n);
     std::vector<std::size_t> to_run;
     for (std::size_t i = 0; i < n; ++i) {
+      if (stop_.load()) return out;  // a signal while reading the cache: the rest stays undone
       const PlannedCase& p = round.plan[i];
       if (p.run || !read_cached(round, i, out[i])) to_run.push_back(i);
     }
@@ -939,6 +940,7 @@ RunReport run_rounds(Driver& driver, const LoadedStudy& study, const RunOptions&
   file.command_line = options.command_line;
   file.swept_keys = std::move(swept_keys);
   file.study_cases = 0;  // not known before the run: the design tables say what is complete
+  file.study_key = options.study_key;
   driver.finish_file(file, interrupted);
   std::stable_sort(file.cases.begin(), file.cases.end(),
                    [](const io::ResultCase& a, const io::ResultCase& b) { return a.index < b.index; });
