@@ -682,6 +682,23 @@ void check_overrides(const std::vector<std::pair<std::string, Value>>& overrides
   }
 }
 
+/// Nor what a search sets: every evaluation runs at the searched value, the --set one would be
+/// silently ignored.
+void check_search_overrides(const Value& file, const SearchSpec& search,
+                            const std::vector<std::string>& sets, Diagnostics& d) {
+  const Value* block = file.find("search");
+  const Value* at = block ? block->find("parameter") : nullptr;
+  if (!at) return;
+  for (const auto& [key, v] : parse_overrides(sets))
+    if (overlapping(key, search.parameter))
+      d.error(v.location(), key,
+              fmt::format("the study searches '{}' ({}:{}:{}): --set cannot override the searched "
+                          "key (the search sets it in every evaluation); change search.range "
+                          "instead",
+                          search.parameter, at->location().file_name(), at->location().line,
+                          at->location().column));
+}
+
 /// A swept key with a null value removes the key in those cases: it must be a config key.
 void check_swept_null_keys(const std::vector<Group>& groups, Diagnostics& d) {
   for (const auto& g : groups)
@@ -784,6 +801,7 @@ Study load_study(const std::string& path, const std::vector<std::string>& set_ov
   if (const Value* x = file.find("description"); x && x->is_scalar()) s.description = x->text();
   expand_study(s, file, base, set_overrides, d);
   s.adaptive = read_adaptive_spec(file, s, d);  // search: / refine: (study/adaptive.hpp)
+  if (s.adaptive && s.adaptive->search) check_search_overrides(file, *s.adaptive->search, set_overrides, d);
   d.throw_if_any();
   return s;
 }

@@ -95,6 +95,46 @@ TEST_CASE("merge refuses shards run with other overrides or inputs", "[robust][i
   fs::remove_all(dir);
 }
 
+TEST_CASE("search studies: --set on the searched key is refused, merge refuses shards run with "
+          "other overrides",
+          "[robust][inputs]") {
+  const std::string search = kRepo + "/tests/data/robust/search_cheap.yaml";
+  // The search sets fuselage.pitch_inertia in every evaluation: a --set of it (or of the map
+  // holding it) would be silently ignored.
+  for (const std::string set : {"fuselage.pitch_inertia=5000", "fuselage={pitch_inertia: 5000}"})
+    for (const char* command : {"run", "validate"}) {
+      std::vector<std::string> args = {command, search, "--set", set};
+      if (std::string(command) == "run") args.insert(args.end(), {"--dry-run", "--no-cache"});
+      const auto r = launch(args, 60);
+      INFO(command << " --set " << set);
+      check_invalid(r, "--set " + set + ":1:1: ");
+      CHECK(r.err.find("the study searches 'fuselage.pitch_inertia' (" + search + ":16:14)") !=
+            std::string::npos);
+    }
+  // ... as is a --set on its swept key; beside them, a --set is fine
+  check_invalid(launch({"validate", search, "--set", "wing.sweep=40"}), "the study sweeps 'wing.sweep'");
+  CHECK(launch({"validate", search, "--set", "fuselage.mass=20"}).exit_code == 0);
+
+  // Shards of one search run with different overrides hold different cases: merge refuses them.
+  const auto dir = temp_dir("robust_search_merge");
+  const auto shard = [&](const std::string& name, const std::string& index,
+                         const std::vector<std::string>& extra) {
+    std::vector<std::string> args = {"run", search, "-q", "--no-cache", "--shard", index + "/2",
+                                     "-o", (dir / name).string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    REQUIRE(launch(args, 120).exit_code == 0);
+    return (dir / name).string();
+  };
+  const std::string a0 = shard("a0.h5", "0", {}), a1 = shard("a1.h5", "1", {});
+  const std::string b1 = shard("b1.h5", "1", {"--set", "wing.chord=3.5"});
+  CHECK(launch({"merge", (dir / "ok.h5").string(), a0, a1}).exit_code == 0);
+  const auto r = launch({"merge", (dir / "bad.h5").string(), a0, b1});
+  check_invalid(r, b1 + ": its cases differ from those of '" + a0 + "' (study_key ");
+  CHECK_FALSE(fs::exists(dir / "bad.h5"));
+  CHECK(temporaries_under(dir).empty());
+  fs::remove_all(dir);
+}
+
 TEST_CASE("a study read from standard input is read once and stored verbatim", "[robust][inputs]") {
   const auto dir = temp_dir("robust_stdin");
   const std::string study = "study: piped\nbase: " + kRepo +

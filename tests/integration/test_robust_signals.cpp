@@ -72,14 +72,13 @@ std::string key_of(const std::string& study, int index) {
 
 }  // namespace
 
-TEST_CASE("a case that never ends: SIGINT and SIGTERM end the run with exit 130, the file "
-          "written",
+TEST_CASE("a case that computes for long: SIGINT and SIGTERM abandon it a second later, exit "
+          "130, the file written",
           "[robust][signals][runner]") {
-  // flight.density 1e300 made the optimal assignment loop for ever, deaf to SIGINT and SIGTERM.
-  // Whether that case now fails by itself (the CORE fix: exit 1 with a message) or still
-  // computes, the run must answer a signal while it computes.
-  const auto dir = temp_dir("robust_hang");
-  const std::string study = kRepo + "/tests/data/robust/hang_density.yaml";
+  // The run must answer a signal while a case computes, however long the case: the case is
+  // abandoned a second after the signal (it is not in the file), the file says complete = false.
+  const auto dir = temp_dir("robust_long_case");
+  const std::string study = kRepo + "/tests/data/robust/long_case.yaml";
   for (const int sig : {SIGINT, SIGTERM}) {
     const std::string out = (dir / ("out" + std::to_string(sig) + ".h5")).string();
     Launch l;
@@ -89,12 +88,7 @@ TEST_CASE("a case that never ends: SIGINT and SIGTERM end the run with exit 130,
       // the case has been computing for a second
       return child.err_so_far().find("1 cases: 1 to run") != std::string::npos && child.seconds() > 1.5;
     });
-    if (!was_running) {
-      WARN("the overflowing case ended by itself (exit " << r.exit_code << ")");
-      CHECK(r.exit_code == 1);
-      CHECK(r.err.find("failed") != std::string::npos);
-      continue;
-    }
+    REQUIRE(was_running);  // tens of CPU-seconds: still computing
     CHECK(r.signal == 0);
     CHECK(r.exit_code == 130);
     CHECK(r.err.find("abandoned") != std::string::npos);
@@ -105,6 +99,69 @@ TEST_CASE("a case that never ends: SIGINT and SIGTERM end the run with exit 130,
     CHECK(file.cases.empty());
   }
   CHECK(temporaries_under(dir).empty());
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a case whose numbers overflow fails at once with a message, the others complete",
+          "[robust][signals][runner]") {
+  // The examples: flight.density 1e300 (or airfoil slopes of 1e300) made the optimal assignment
+  // loop for ever, deaf to SIGINT and SIGTERM. Now each such case fails by itself (exit 1).
+  const auto dir = temp_dir("robust_overflow");
+  const struct {
+    std::vector<std::string> args;
+    std::string reason;
+  } cases[] = {
+      {{"--set", "flight.density=1e+300"}, "overflowed"},
+      {{"--set", "wing.airfoil={lift_slope: 1e300, aero_center: 0.25}"}, "overflowed"},
+      {{"--set", "wing.airfoil={lift_slope: 6.28, moment_slope: 1e300}"}, "overflowed"},
+      {{"--set", "tail.lift_slope=1e300"}, "overflowed"},
+      {{"--set", "wing.chord=1e150"}, "non-finite entries (overflow"},
+  };
+  for (const auto& c : cases) {
+    std::vector<std::string> args = {"run", kCheap, "--no-cache", "-o", (dir / "out.h5").string()};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    const auto r = launch(args, 60);
+    INFO(c.args.back() << "\n" << r.err);
+    CHECK(r.signal == 0);
+    CHECK(r.exit_code == 1);
+    CHECK(r.err.find("case 0 sweep=0: failed in") != std::string::npos);
+    CHECK(r.err.find(c.reason) != std::string::npos);
+    CHECK(r.err.find("2 cases: 2 computed, 0 cached, 2 failed") != std::string::npos);
+  }
+  // a study file of its own (tests/data/robust/hang_density.yaml) beside a sane study
+  const auto r = launch({"run", kRepo + "/tests/data/robust/hang_density.yaml", "--no-cache", "-o",
+                         (dir / "density.h5").string()}, 60);
+  CHECK(r.exit_code == 1);
+  CHECK(r.err.find("the roots overflowed") != std::string::npos);
+  CHECK(temporaries_under(dir).empty());
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a search study answers SIGINT and SIGTERM between and inside its rounds",
+          "[robust][signals]") {
+  // search: studies (study/adaptive.hpp) run round after round; a signal ends the run after the
+  // cases in progress, the file holds the evaluations done with complete = false.
+  const auto dir = temp_dir("robust_search_signals");
+  const std::string study = kRepo + "/tests/data/robust/search_cheap.yaml";
+  // a denser airspeed grid: a few seconds in all, rounds of a fraction of a second
+  const std::string dense = "flight.velocity={start: 80, stop: 1000, num: 400}";
+  const std::string cache = (dir / "cache").string();
+  int index = 0;
+  for (const int sig : {SIGINT, SIGTERM}) {
+    for (const double delay : {0.4, 1.2}) {
+      const std::string out = (dir / ("s" + std::to_string(index++) + ".h5")).string();
+      Launch l;
+      l.args = {"run", study, "-q", "-j", "2", "--cache", cache, "--set", dense, "-o", out};
+      Child child(l);
+      auto [r, was_running] = interrupt(child, sig, [&] { return child.seconds() > delay; });
+      if (!was_running) continue;  // a fast machine finished first
+      CHECK(r.signal == 0);
+      CHECK(r.exit_code == 130);
+      CHECK(r.err.find("interrupted by") != std::string::npos);
+      if (fs::exists(out)) CHECK_FALSE(ccflutter::io::read_result_file(out).complete);
+      CHECK(temporaries_under(dir).empty());
+    }
+  }
   fs::remove_all(dir);
 }
 

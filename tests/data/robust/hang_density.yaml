@@ -1,5 +1,5 @@
 # A case whose numbers overflow (air density 1e300): the optimal assignment used to loop for
-# ever; the run must answer SIGINT/SIGTERM while it computes (the robustness tests).
+# ever, deaf to SIGINT/SIGTERM; the case must fail at once with a message (the robustness tests).
 study: hang_density
 base: ../../../configs/baseline.yaml
 set:
