@@ -144,7 +144,7 @@ TEST_CASE("a search study answers SIGINT and SIGTERM between and inside its roun
   const auto dir = temp_dir("robust_search_signals");
   const std::string study = kRepo + "/tests/data/robust/search_cheap.yaml";
   // a denser airspeed grid: a few seconds in all, rounds of a fraction of a second
-  const std::string dense = "flight.velocity={start: 80, stop: 1000, num: 400}";
+  const std::string dense = "flight.velocity={start: 80, stop: 1000, num: 1000}";
   const std::string cache = (dir / "cache").string();
   int index = 0;
   for (const int sig : {SIGINT, SIGTERM}) {
