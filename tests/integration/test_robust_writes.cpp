@@ -63,6 +63,9 @@ TEST_CASE("standard output to a full device is exit 3 with the reason, for every
       {"summary", result},  // and the rest
       {"modes", "--json", kCheap},
       {"compare", result, result},
+      {"table", result},
+      {"table", "--csv", result},
+      {"table", "--list", result},
       {"airfoil", "configs/airfoils/cc17_representative.yaml", "--mach", "0.3", "--cmu", "0.01", "--json"},
       {"aero", "--model", "wagner", "--mach", "0", "--lift-slope", "6.28", "--aero-center", "0.25",
        "--k", "0.1,0.5"},
