@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <optional>
 #include <regex>
 #include <string>
@@ -73,6 +74,15 @@ class Child {
   /// What it has written to stderr so far.
   std::string err_so_far() const { return slurp(err_); }
   void signal(int sig) const { ::kill(pid_, sig); }
+  /// Whether it has installed a handler for `sig` (the SigCgt mask of /proc/<pid>/status): before
+  /// main() has run, a signal takes its default action whatever the program does about it.
+  bool catches(int sig) const {
+    std::ifstream status("/proc/" + std::to_string(pid_) + "/status");
+    for (std::string line; std::getline(status, line);)
+      if (line.rfind("SigCgt:", 0) == 0)
+        return (std::stoull(line.substr(7), nullptr, 16) >> (sig - 1)) & 1ULL;
+    return false;
+  }
   double seconds() const {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   }

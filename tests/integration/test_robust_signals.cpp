@@ -38,7 +38,9 @@ constexpr double kPatienceLarge = 30.0;
 /// kPatience. Returns the result and whether the child was still running when signalled.
 std::pair<RunResult, bool> interrupt(Child& child, int sig, const std::function<bool()>& ready,
                                      double fallback = 30, double patience = kPatience) {
-  eventually([&] { return ready() || !child.running(); }, fallback);
+  // Ready, and past the start-up of the process (a loaded machine can take longer than the
+  // `ready` delay to reach main(), and a signal before it kills the process by default).
+  eventually([&] { return (ready() && child.catches(sig)) || !child.running(); }, fallback);
   const bool was_running = child.running();
   const auto at = std::chrono::steady_clock::now();
   child.signal(sig);
