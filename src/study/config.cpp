@@ -653,7 +653,7 @@ void check_case(const Value& tree, const stability::CaseDefinition& c, Diagnosti
     const double mach = c.flight.velocities.back() * cos_sweep / c.flight.speed_of_sound;
     if (mach >= aero::kMaxMach)
       d.error(at, "flight.velocity",
-              fmt::format("reaches normal Mach {:.3f}; strip aerodynamics here are subsonic only "
+              fmt::format("reaches normal Mach {:.4g}; strip aerodynamics here are subsonic only "
                           "(normal Mach < {})",
                           mach, aero::kMaxMach));
   }
