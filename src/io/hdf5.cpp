@@ -173,6 +173,25 @@ hid_t transfer_plist() {
   return p;
 }
 
+// A scalar dataspace and the variable-length UTF-8 string type of every string attribute, made
+// once like the property lists above (a result file has some 40 attributes per case).
+hid_t scalar_space() {
+  static const hid_t s = [] {
+    Handle h(H5Screate(H5S_SCALAR));
+    if (!h) throw IoError("HDF5: cannot create a scalar dataspace" + hdf5_message());
+    return h.release();
+  }();
+  return s;
+}
+hid_t variable_string_type() {
+  static const hid_t t = [] {
+    Handle h = string_type(StringStorage::Variable, 0);
+    if (!h) throw IoError("HDF5: cannot create a string type" + hdf5_message());
+    return h.release();
+  }();
+  return t;
+}
+
 std::size_t product(const std::vector<hsize_t>& shape) {
   return std::accumulate(shape.begin(), shape.end(), std::size_t{1},
                          [](std::size_t a, hsize_t b) { return a * static_cast<std::size_t>(b); });
@@ -278,19 +297,31 @@ void Object::fail(const std::string& what) const {
 }
 
 namespace {
-void write_scalar_attribute(const Object& o, const std::string& name, hid_t file_type,
-                            hid_t mem_type, const void* value) {
+// Create attribute `name`, replacing one of that name. Objects are written once, so the create
+// is tried first and the look-up (a second search of the object header) made only if it fails.
+Handle create_attribute(const Object& o, const std::string& name, hid_t file_type, hid_t space) {
+  Handle attr(H5Acreate2(o.id(), name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT));
+  if (attr) return attr;
+  // (every HDF5 call clears the error stack: the second create gives HDF5's message)
   if (H5Aexists(o.id(), name.c_str()) > 0 && H5Adelete(o.id(), name.c_str()) < 0)
     o.fail("cannot replace attribute '" + name + "'");
-  Handle space(H5Screate(H5S_SCALAR));
-  Handle attr(H5Acreate2(o.id(), name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT));
-  if (!attr || H5Awrite(attr.get(), mem_type, value) < 0)
-    o.fail("cannot write attribute '" + name + "'");
+  attr = Handle(H5Acreate2(o.id(), name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT));
+  if (!attr) o.fail("cannot create attribute '" + name + "'");
+  return attr;
 }
 
+void write_scalar_attribute(const Object& o, const std::string& name, hid_t file_type,
+                            hid_t mem_type, const void* value) {
+  Handle attr = create_attribute(o, name, file_type, scalar_space());
+  if (H5Awrite(attr.get(), mem_type, value) < 0) o.fail("cannot write attribute '" + name + "'");
+}
+
+// Open attribute `name`; only when that fails is it looked up, to tell missing from unreadable.
 Handle open_attribute(const Object& o, const std::string& name) {
-  if (H5Aexists(o.id(), name.c_str()) <= 0) o.fail("missing attribute '" + name + "'");
   Handle attr(H5Aopen(o.id(), name.c_str(), H5P_DEFAULT));
+  if (attr) return attr;
+  if (H5Aexists(o.id(), name.c_str()) <= 0) o.fail("missing attribute '" + name + "'");
+  attr = Handle(H5Aopen(o.id(), name.c_str(), H5P_DEFAULT));  // again, for HDF5's message
   if (!attr) o.fail("cannot open attribute '" + name + "'");
   return attr;
 }
@@ -317,9 +348,8 @@ T read_numeric_attribute(const Object& o, const std::string& name, hid_t mem_typ
 
 void Object::write_attribute(const std::string& name, const std::string& value) const {
   // Variable length: h5py and h5dump show these as plain strings.
-  Handle type = string_type(StringStorage::Variable, 0);
   const char* p = value.c_str();
-  write_scalar_attribute(*this, name, type.get(), type.get(), &p);
+  write_scalar_attribute(*this, name, variable_string_type(), variable_string_type(), &p);
 }
 
 void Object::write_attribute(const std::string& name, const char* value) const {
@@ -340,15 +370,13 @@ void Object::write_attribute(const std::string& name, double value) const {
 
 void Object::write_attribute(const std::string& name,
                              const std::vector<std::string>& values) const {
-  if (H5Aexists(id(), name.c_str()) > 0 && H5Adelete(id(), name.c_str()) < 0)
-    fail("cannot replace attribute '" + name + "'");
-  Handle type = string_type(StringStorage::Variable, 0);
+  const hid_t type = variable_string_type();
   const hsize_t n = values.size();
   Handle space(values.empty() ? H5Screate(H5S_NULL) : H5Screate_simple(1, &n, nullptr));
-  Handle attr(H5Acreate2(id(), name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT));
-  if (!attr) fail("cannot create attribute '" + name + "'");
+  if (!space) fail("cannot create the dataspace of attribute '" + name + "'");
+  Handle attr = create_attribute(*this, name, type, space.get());
   auto p = pointers(values);
-  if (!values.empty() && H5Awrite(attr.get(), type.get(), p.data()) < 0)
+  if (!values.empty() && H5Awrite(attr.get(), type, p.data()) < 0)
     fail("cannot write attribute '" + name + "'");
 }
 
@@ -628,17 +656,29 @@ Group Group::create_group(const std::string& name) const {
   return Group(std::move(g), file_, child_path(name));
 }
 
+// Open first and look the name up only when that fails (to tell missing from unreadable): one
+// search of the group instead of two. A name with '/' is a path, never a member.
 Group Group::open_group(const std::string& name) const {
-  if (!contains(name)) fail("missing group '" + name + "'");
-  Handle g(H5Gopen2(id(), name.c_str(), H5P_DEFAULT));
-  if (!g) fail("cannot open group '" + name + "'");
+  Handle g;
+  if (!name.empty() && name.find('/') == std::string::npos)
+    g = Handle(H5Gopen2(id(), name.c_str(), H5P_DEFAULT));
+  if (!g) {
+    if (!contains(name)) fail("missing group '" + name + "'");
+    g = Handle(H5Gopen2(id(), name.c_str(), H5P_DEFAULT));  // again, for HDF5's message
+    if (!g) fail("cannot open group '" + name + "'");
+  }
   return Group(std::move(g), file_, child_path(name));
 }
 
 Dataset Group::open_dataset(const std::string& name) const {
-  if (!contains(name)) fail("missing dataset '" + name + "'");
-  Handle d(H5Dopen2(id(), name.c_str(), H5P_DEFAULT));
-  if (!d) fail("cannot open dataset '" + name + "'");
+  Handle d;
+  if (!name.empty() && name.find('/') == std::string::npos)
+    d = Handle(H5Dopen2(id(), name.c_str(), H5P_DEFAULT));
+  if (!d) {
+    if (!contains(name)) fail("missing dataset '" + name + "'");
+    d = Handle(H5Dopen2(id(), name.c_str(), H5P_DEFAULT));  // again, for HDF5's message
+    if (!d) fail("cannot open dataset '" + name + "'");
+  }
   return Dataset(std::move(d), file_, child_path(name));
 }
 
