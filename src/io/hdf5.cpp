@@ -156,6 +156,18 @@ hid_t dataset_create_plist() {
   static const hid_t p = shared_plist([] { return untimed_plist(H5P_DATASET_CREATE); });
   return p;
 }
+// Datasets of up to kCompactBytes are stored in their object header (compact layout): no separate
+// raw-data block to allocate and write, and one read of the header gets the values.
+constexpr std::size_t kCompactBytes = 16 << 10;
+hid_t compact_dataset_create_plist() {
+  static const hid_t p = shared_plist([] {
+    Handle d = untimed_plist(H5P_DATASET_CREATE);
+    if (H5Pset_layout(d.get(), H5D_COMPACT) < 0)
+      throw IoError("HDF5: cannot select the compact layout" + hdf5_message());
+    return d;
+  });
+  return p;
+}
 hid_t link_create_plist() {
   static const hid_t p = shared_plist(utf8_link_plist);
   return p;
@@ -707,8 +719,11 @@ std::vector<std::string> Group::member_names() const {
 Dataset Group::create_dataset(const std::string& name, hid_t file_type,
                               const std::vector<hsize_t>& shape) const {
   Handle space = simple_space(shape);
-  Handle d(H5Dcreate2(id(), name.c_str(), file_type, space.get(), link_create_plist(),
-                      dataset_create_plist(), H5P_DEFAULT));
+  if (!space) fail("cannot create the dataspace of dataset '" + name + "'");
+  const std::size_t bytes = product(shape) * H5Tget_size(file_type);
+  const hid_t dcpl = bytes <= kCompactBytes ? compact_dataset_create_plist() : dataset_create_plist();
+  Handle d(H5Dcreate2(id(), name.c_str(), file_type, space.get(), link_create_plist(), dcpl,
+                      H5P_DEFAULT));
   if (!d) fail("cannot create dataset '" + name + "'");
   return Dataset(std::move(d), file_, child_path(name));
 }
@@ -897,29 +912,32 @@ std::uint32_t lookup3(const unsigned char* k, std::size_t length) {
 // HDF5 1.10.8's H5Fget_file_image clears the "open for writing" flag in the image's version 2
 // superblock but leaves the checksum of the flagged one, so the image does not open. Recompute
 // it: signature (8), version, offset size, length size, flags (1 each), four addresses, checksum.
-void fix_superblock_checksum(std::string& image, const std::string& name) {
-  auto* b = reinterpret_cast<unsigned char*>(image.data());
-  if (image.size() < 12 || std::memcmp(b, "\x89HDF\r\n\x1a\n", 8) != 0)
+// The image starts at byte `from` of `image`.
+void fix_superblock_checksum(std::string& image, std::size_t from, const std::string& name) {
+  auto* b = reinterpret_cast<unsigned char*>(image.data()) + from;
+  const std::size_t size = image.size() - from;
+  if (size < 12 || std::memcmp(b, "\x89HDF\r\n\x1a\n", 8) != 0)
     throw IoError(fmt::format("{}: the HDF5 image does not start with a superblock", name));
   if (b[8] < 2) return;  // versions 0 and 1 have no checksum
   const std::size_t covered = 12 + 4 * static_cast<std::size_t>(b[9]);
-  if (image.size() < covered + 4) throw IoError(fmt::format("{}: truncated HDF5 image", name));
+  if (size < covered + 4) throw IoError(fmt::format("{}: truncated HDF5 image", name));
   const std::uint32_t sum = lookup3(b, covered);
   for (int j = 0; j < 4; ++j) b[covered + j] = static_cast<unsigned char>(sum >> (8 * j));
 }
 
 }  // namespace
 
-std::string File::close_to_image() {
+std::string File::close_to_image(std::size_t room) {
   if (!handle_) fail_file(file_, "file already closed");
   if (H5Fflush(handle_.get(), H5F_SCOPE_GLOBAL) < 0) fail_file(file_, "cannot flush HDF5 file");
   const ssize_t size = H5Fget_file_image(handle_.get(), nullptr, 0);
   if (size < 0) fail_file(file_, "cannot take the HDF5 file image");
-  std::string image(static_cast<std::size_t>(size), '\0');
-  if (size > 0 && H5Fget_file_image(handle_.get(), image.data(), image.size()) != size)
+  std::string image(room + static_cast<std::size_t>(size), '\0');
+  if (size > 0 &&
+      H5Fget_file_image(handle_.get(), image.data() + room, static_cast<std::size_t>(size)) != size)
     fail_file(file_, "cannot copy the HDF5 file image");
   close();
-  fix_superblock_checksum(image, file_);
+  fix_superblock_checksum(image, room, file_);
   return image;
 }
 

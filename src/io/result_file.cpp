@@ -510,13 +510,15 @@ constexpr std::string_view kSizeTag = "size:";
 // from the disk.
 constexpr std::uint64_t kMaxInMemory = std::uint64_t{256} << 20;
 
-// The file of an HDF5 image made with a kUserBlock user block (H5Fget_file_image gives the
-// bytes from the superblock on): the seal block, then the image.
-std::string sealed_file(const std::string& image) {
-  std::string file = fmt::format("{}{}\n{}{}\n", kSealTag, sha256_hex(image), kSizeTag,
-                                 kUserBlock + image.size());
-  file.resize(kUserBlock, '\0');
-  return file + image;
+// Seal `file`: kUserBlock zero bytes, then an HDF5 image made with a user block of that size
+// (H5Fget_file_image gives the bytes from the superblock on). The seal is written into that block.
+void seal_in_place(std::string& file) {
+  const std::string seal =
+      fmt::format("{}{}\n{}{}\n", kSealTag,
+                  sha256_hex(std::string_view(file).substr(kUserBlock)), kSizeTag, file.size());
+  if (file.size() < kUserBlock || seal.size() > kUserBlock)
+    throw Error("internal: no room for the seal");
+  file.replace(0, seal.size(), seal);
 }
 
 struct Seal {
@@ -602,14 +604,15 @@ h5::File open_checked(const std::string& path, bool seal_required) {
 // every write error (a full disk) is an IoError naming the file, never a crash in libhdf5.
 void atomic_write(const std::string& path, const std::function<void(const h5::File&)>& body,
                   std::size_t expected_bytes, Durability durability) {
-  std::string image;
+  std::string file;
   {
     h5::File f = h5::File::create_in_memory(path, kUserBlock,
                                             std::max<std::size_t>(expected_bytes / 8, 1 << 16));
     body(f);
-    image = f.close_to_image();
+    file = f.close_to_image(kUserBlock);
   }
-  write_file_atomically(path, sealed_file(image), durability);
+  seal_in_place(file);
+  write_file_atomically(path, file, durability);
 }
 
 // Run a reader; any failure becomes a ResultFileError carrying the full message.

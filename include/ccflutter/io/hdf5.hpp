@@ -189,8 +189,9 @@ class File : public Group {
   static File create_in_memory(const std::string& name, std::size_t user_block = 0,
                                std::size_t increment = std::size_t{1} << 16);
   /// Flush, return the file's bytes and close it. The image starts at the superblock: a user
-  /// block (its room reserved by create_in_memory) is for the caller to put in front.
-  std::string close_to_image();
+  /// block (its room reserved by create_in_memory) is for the caller to put in front: `room`
+  /// zero bytes come before the image, so the caller can fill them in place (no copy).
+  std::string close_to_image(std::size_t room = 0);
   /// Open the HDF5 file held in `bytes` read-only (HDF5 copies them); `name` is for messages.
   static File open_image(const std::string& name, const std::string& bytes);
 
