@@ -54,10 +54,18 @@ Handle make_plist(hid_t cls) {
 }
 
 // Object creation without modification times: identical content gives identical bytes.
+// A group's links stay in its object header up to kCompactMembers: with HDF5's default of 8, a
+// case group (13 datasets) got a fractal heap and a B-tree of its own (the result file of 2000
+// cases is a fifth smaller without them). /cases, with a link per case, still goes dense.
+// (Attributes keep HDF5's default: compact storage of a case's 20 measured no faster.)
+constexpr unsigned kCompactMembers = 32;
 Handle untimed_plist(hid_t cls) {
   Handle p = make_plist(cls);
   if (H5Pset_obj_track_times(p.get(), 0) < 0)
     throw IoError("HDF5: cannot switch off object times" + hdf5_message());
+  if (cls != H5P_DATASET_CREATE &&
+      H5Pset_link_phase_change(p.get(), kCompactMembers, kCompactMembers * 3 / 4) < 0)
+    throw IoError("HDF5: cannot set the link storage" + hdf5_message());
   return p;
 }
 
