@@ -81,6 +81,32 @@ void add_tables(Digest& d, const stability::CaseResult& r) {
   }
 }
 
+void add_complex(Digest& d, std::complex<double> x) {
+  d.real(x.real());
+  d.real(x.imag());
+}
+
+void add_crossing_modes(Digest& d, const std::vector<stability::CrossingMode>& modes) {
+  d.text("crossing_modes");
+  d.u64(modes.size());
+  for (const auto& m : modes) {
+    d.i64(m.crossing);
+    d.text(m.mode);
+    d.text(stability::to_string(m.kind));
+    d.real(m.velocity);
+    add_complex(d, m.eigenvalue);
+    d.real(m.residual);
+    d.real(m.semichord);
+    d.u64(m.rigid_body_known ? 1 : 0);
+    d.texts(m.coordinate);
+    d.reals(m.station);
+    for (const Eigen::VectorXcd* v : {&m.modal, &m.bending, &m.twist})
+      d.matrix(*v, [&](const std::complex<double>& x) { add_complex(d, x); });
+    add_complex(d, m.plunge);
+    add_complex(d, m.pitch);
+  }
+}
+
 void add_result(Digest& d, const stability::CaseResult& r) {
   d.text(stability::to_string(r.status));
   d.text(r.message);
@@ -98,6 +124,8 @@ void add_result(Digest& d, const stability::CaseResult& r) {
   d.matrix(r.tracking_flagged, [&](int x) { d.i64(x); });
   add_tables(d, r);
   d.texts(r.notes);
+  // Crossing modes (added with them; absent from older entries, whose checksums stay valid).
+  if (!r.crossing_modes.empty()) add_crossing_modes(d, r.crossing_modes);
 }
 
 }  // namespace

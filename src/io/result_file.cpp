@@ -244,6 +244,80 @@ void write_modes_and_tables(const Group& g, const CaseResult& r) {
   set_units(g.write_strings("notes", r.notes), "");
 }
 
+// ------------------------------------------------------------------ the mode at each crossing
+
+// /cases/<id>/crossing_modes/<crossing>/ (DESIGN.md section 5): the complex datasets are the
+// data (read back bit for bit); amplitudes, phases and participation are written for readers.
+double phase_deg(std::complex<double> x) { return std::arg(x) * 180.0 / M_PI; }
+
+std::vector<std::complex<double>> entries(const Eigen::VectorXcd& v) {
+  return {v.data(), v.data() + v.size()};
+}
+
+void write_amplitude_phase(const Group& g, const std::string& name, const Eigen::VectorXcd& v,
+                           const std::string& units) {
+  std::vector<double> amplitude, phase;
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    amplitude.push_back(std::abs(v(i)));
+    phase.push_back(phase_deg(v(i)));
+  }
+  set_units(g.write_doubles(name + "_amplitude", amplitude), units);
+  set_units(g.write_doubles(name + "_phase", phase), "deg");
+}
+
+void write_crossing_mode(const Group& parent, const stability::CrossingMode& m, UnitSystem units) {
+  Group g = parent.create_group(fmt::format("{}", m.crossing));
+  g.write_attribute("crossing", m.crossing);
+  g.write_attribute("mode", m.mode);
+  g.write_attribute("kind", stability::to_string(m.kind));
+  g.write_attribute("velocity", m.velocity);
+  g.write_attribute("eigenvalue_real", m.eigenvalue.real());
+  g.write_attribute("eigenvalue_imag", m.eigenvalue.imag());
+  g.write_attribute("residual", m.residual);
+  g.write_attribute("semichord", m.semichord);
+  g.write_attribute("rigid_body_known", m.rigid_body_known ? 1 : 0);
+  if (!m.rigid_body_known)
+    g.write_attribute("rigid_body_note",
+                      "a free aircraft's root at p = 0: its rigid-body part is a steady plunge and "
+                      "pitch drift, not a displacement; the shape and participation are of the "
+                      "elastic deformation (the retained elastic modes) only");
+  g.write_attribute("normalisation",
+                    "q(s, t) = Re(x(s) exp(p t)); bending = w / semichord, twist = phi [rad]; "
+                    "the largest of |bending| and |twist| over the nodes is 1 at phase 0");
+  set_units(g.write_doubles("station", m.station), unit_names(units).length);
+  set_units(g.write_complex("bending", entries(m.bending)), "1");
+  set_units(g.write_complex("twist", entries(m.twist)), "rad");
+  write_amplitude_phase(g, "bending", m.bending, "1");
+  write_amplitude_phase(g, "twist", m.twist, "rad");
+  set_units(g.write_strings("coordinate", m.coordinate), "");
+  set_units(g.write_complex("modal", entries(m.modal)), "1");
+  std::vector<double> share, amplitude, phase;
+  for (Eigen::Index i = 0; i < m.modal.size(); ++i) {
+    share.push_back(m.participation(static_cast<int>(i)));
+    amplitude.push_back(std::abs(m.modal(i)));
+    phase.push_back(phase_deg(m.modal(i)));
+  }
+  set_units(g.write_table("participation",
+                          {Column::of_strings("mode", m.coordinate),
+                           Column::of_doubles("participation", share),
+                           Column::of_doubles("amplitude", amplitude),
+                           Column::of_doubles("phase", phase)}),
+            "participation [1], amplitude [1], phase [deg]");
+  if (!m.coordinate.empty() && m.coordinate.front() == "PL") {  // an aircraft: the fuselage
+    set_units(g.write_complex("fuselage", {m.plunge, m.pitch}), "w0 / semichord [1], theta0 [rad]");
+    g.write_attribute("fuselage_plunge_amplitude", std::abs(m.plunge));
+    g.write_attribute("fuselage_plunge_phase", phase_deg(m.plunge));
+    g.write_attribute("fuselage_pitch_amplitude", std::abs(m.pitch));
+    g.write_attribute("fuselage_pitch_phase", phase_deg(m.pitch));
+  }
+}
+
+void write_crossing_modes(const Group& g, const CaseResult& r) {
+  if (r.crossing_modes.empty()) return;
+  Group modes = g.create_group("crossing_modes");
+  for (const auto& m : r.crossing_modes) write_crossing_mode(modes, m, r.units);
+}
+
 // Written only when known (result files; cache entries leave them to the study).
 void write_conditions(const Group& g, const CaseConditions& k) {
   const std::pair<const char*, double> values[] = {{"density", k.density},
@@ -268,6 +342,7 @@ void write_case_group(const Group& cases, const ResultCase& c) {
   set_units(g.write_string("config_yaml", c.resolved_yaml), "");
   write_curves(g, c);
   write_modes_and_tables(g, c.result);
+  write_crossing_modes(g, c.result);
 }
 
 // ------------------------------------------------------------------ reading a case
@@ -320,6 +395,54 @@ std::vector<stability::MinDamping> read_min_damping(const Group& g) {
   return out;
 }
 
+Eigen::VectorXcd read_complex_vector(const Group& g, const std::string& name) {
+  Dataset d = g.open_dataset(name);
+  if (d.shape().size() != 1) d.fail("expected one dimension");
+  const auto v = d.read_complex();
+  return Eigen::Map<const Eigen::VectorXcd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+stability::CrossingMode read_crossing_mode(const Group& g) {
+  stability::CrossingMode m;
+  m.crossing = static_cast<int>(g.read_int_attribute("crossing"));
+  m.mode = g.read_string_attribute("mode");
+  try {
+    m.kind = stability::crossing_kind_from_string(g.read_string_attribute("kind"));
+  } catch (const Error& e) {
+    g.fail(e.what());
+  }
+  m.velocity = g.read_double_attribute("velocity");
+  m.eigenvalue = {g.read_double_attribute("eigenvalue_real"), g.read_double_attribute("eigenvalue_imag")};
+  m.residual = g.read_double_attribute("residual");
+  m.semichord = g.read_double_attribute("semichord");
+  m.rigid_body_known = g.read_int_attribute("rigid_body_known") != 0;
+  m.station = read_vector(g, "station");
+  m.bending = read_complex_vector(g, "bending");
+  m.twist = read_complex_vector(g, "twist");
+  m.coordinate = g.open_dataset("coordinate").read_strings();
+  m.modal = read_complex_vector(g, "modal");
+  if (m.bending.size() != static_cast<Eigen::Index>(m.station.size()) ||
+      m.twist.size() != m.bending.size() ||
+      m.modal.size() != static_cast<Eigen::Index>(m.coordinate.size()))
+    g.fail("station, bending, twist (and modal, coordinate) differ in length");
+  if (g.contains("fuselage")) {
+    const Eigen::VectorXcd f = read_complex_vector(g, "fuselage");
+    if (f.size() != 2) g.fail("fuselage: expected 2 entries (plunge, pitch)");
+    m.plunge = f(0);
+    m.pitch = f(1);
+  }
+  return m;
+}
+
+std::vector<stability::CrossingMode> read_crossing_modes(const Group& g) {
+  std::vector<stability::CrossingMode> out;
+  if (!g.contains("crossing_modes")) return out;  // no crossings, or a file from before them
+  Group modes = g.open_group("crossing_modes");
+  for (const auto& name : modes.member_names()) out.push_back(read_crossing_mode(modes.open_group(name)));
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.crossing < b.crossing; });
+  return out;
+}
+
 void read_case_attributes(const Group& g, ResultCase& c) {
   CaseResult& r = c.result;
   c.id = g.read_string_attribute("id");
@@ -364,6 +487,7 @@ ResultCase read_case_group(const Group& g) {
   r.crossings = read_crossings(g);
   r.min_damping = read_min_damping(g);
   r.notes = g.open_dataset("notes").read_strings();
+  r.crossing_modes = read_crossing_modes(g);
   return c;
 }
 

@@ -7,6 +7,7 @@
 
 #include "ccflutter/core/error.hpp"
 #include "ccflutter/stability/crossings.hpp"
+#include "ccflutter/stability/mode_shape.hpp"
 #include "ccflutter/stability/root_locus.hpp"
 
 namespace ccflutter::stability {
@@ -87,6 +88,8 @@ CaseResult analyse_case(const CaseDefinition& c, std::shared_ptr<const Structura
     r.min_damping = std::move(events.min_damping);
     add_notes(locus, r);
     r.notes.insert(r.notes.end(), events.notes.begin(), events.notes.end());
+    // The mode at each crossing, from its root at the refined crossing airspeed.
+    r.crossing_modes = CrossingModeFinder{locus, model}(r.crossings, r.notes);
     const ContinuationCounts all = locus.counts(), start = locus.start_counts();
     r.solver.knots = static_cast<int>(locus.knots().size());
     r.solver.start_steps = start.knots;

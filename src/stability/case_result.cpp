@@ -21,6 +21,11 @@ CrossingKind crossing_kind_from_string(const std::string& s) {
   throw Error("unknown crossing kind '" + s + "'");
 }
 
+double CrossingMode::participation(int i) const {
+  const double total = modal.squaredNorm();
+  return total > 0 ? std::norm(modal(i)) / total : 0.0;
+}
+
 const char* to_string(CaseStatus s) { return s == CaseStatus::Ok ? "ok" : "failed"; }
 
 }  // namespace ccflutter::stability

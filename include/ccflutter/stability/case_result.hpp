@@ -2,6 +2,7 @@
 // The outcome of one case: the tracked root locus against airspeed, crossings and damping
 // figures of merit (DESIGN.md §3, §5). Plain data; the io layer writes it to HDF5.
 
+#include <complex>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,30 @@ struct MinDamping {
   double required_structural_damping;
 };
 
+/// The mode at a crossing (mode_shape.hpp): its root at the refined crossing airspeed and the
+/// wing's motion q(s, t) = Re(x(s) e^{p t}) along the span, normalised so that the largest of
+/// |bending| and |twist| over the nodes is 1 at phase 0.
+struct CrossingMode {
+  int crossing = 0;             ///< row of CaseResult::crossings
+  std::string mode;             ///< the crossing's mode label
+  CrossingKind kind = CrossingKind::FlutterOnset;
+  double velocity = 0.0;        ///< the crossing airspeed [ft/s or m/s]
+  std::complex<double> eigenvalue;  ///< p of the root there [rad/s] (about 0 for divergence)
+  double residual = 0.0;        ///< ||T(p) z~|| / (||T(p)|| ||z~||) of the root (roots.hpp)
+  double semichord = 0.0;       ///< b the bending is measured in [ft or m]
+  bool rigid_body_known = true;  ///< false: a free aircraft's divergence (p = 0), elastic part only
+  std::vector<std::string> coordinate;  ///< [nM] retained modes: PL, PT (aircraft), 1B, 1T, ...
+  Eigen::VectorXcd modal;       ///< [nM] modal coordinates z (scaled as the shape)
+  std::vector<double> station;  ///< [nS] nodes along the EA from the root [ft or m]; {0} a section
+  Eigen::VectorXcd bending;     ///< [nS] w / b (semichords)
+  Eigen::VectorXcd twist;       ///< [nS] phi [rad]
+  std::complex<double> plunge = 0.0;  ///< fuselage w0 / b (aircraft; 0 otherwise)
+  std::complex<double> pitch = 0.0;   ///< fuselage theta0 [rad] (aircraft; 0 otherwise)
+
+  /// |z_i|^2 / sum |z_k|^2: share of the structural kinetic energy in retained mode i.
+  double participation(int i) const;
+};
+
 /// How the root locus of a case was computed (`run -v`, the benchmarks; not results).
 struct SolverCounts {
   int knots = 0;              ///< continuation knots over the airspeed range
@@ -67,6 +92,7 @@ struct CaseResult {
   Eigen::MatrixXi tracking_flagged;     ///< [nV, nM] 1 where the minimum step was reached
   std::vector<Crossing> crossings;
   std::vector<MinDamping> min_damping;  ///< one per tracked mode
+  std::vector<CrossingMode> crossing_modes;  ///< the mode at each crossing (one per crossing)
   std::vector<std::string> notes;       ///< what the run did that a reader must know
   SolverCounts solver;                  ///< how the roots were computed
 };
