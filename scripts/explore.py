@@ -263,19 +263,31 @@ def derive_outcomes(labels, crossings, min_damping):
 
 
 def read_mode_shapes(group):
-    """Flutter mode shapes at crossings, when the file holds them (the design-space issue adds
-    them; none of the result files written today do). Expected: a group `crossing_modes` with
-    one subgroup per crossing, attributes mode, kind, velocity, and datasets `station` [nS],
-    `bending_amplitude`, `bending_phase` [deg], `twist_amplitude`, `twist_phase` [deg] (each
-    [nS]) and optionally `participation` (compound: mode, value). Returns [] when absent."""
+    """The mode at each crossing (DESIGN.md section 5, /cases/<id>/crossing_modes/<n>/; written
+    since the design-space issue, item 6): attributes crossing, mode, kind, velocity,
+    eigenvalue_real/imag, residual, semichord, rigid_body_known (and rigid_body_note), for an
+    aircraft fuselage_plunge/pitch_amplitude/phase; datasets `station` [nS], `bending_amplitude`
+    (w/b), `bending_phase` [deg], `twist_amplitude` [rad], `twist_phase` [deg] and the table
+    `participation` (mode, participation, amplitude, phase). In crossing order; [] when absent."""
     if "crossing_modes" not in group:
         return []
     shapes = []
     for sub in group["crossing_modes"].values():
         if not isinstance(sub, h5py.Group):
             continue
-        shape = {"mode": text(sub.attrs.get("mode", "")), "kind": text(sub.attrs.get("kind", "")),
-                 "velocity": number(sub.attrs.get("velocity", float("nan")))}
+        a = sub.attrs
+        shape = {"crossing": int(a.get("crossing", len(shapes))),
+                 "mode": text(a.get("mode", "")), "kind": text(a.get("kind", "")),
+                 "velocity": number(a.get("velocity", float("nan"))),
+                 "eigenvalue": [number(a.get("eigenvalue_real", float("nan"))),
+                                number(a.get("eigenvalue_imag", float("nan")))],
+                 "rigid_body_known": bool(a.get("rigid_body_known", 1)),
+                 "rigid_body_note": text(a.get("rigid_body_note", "")),
+                 "fixture": text(a.get("fixture", ""))}
+        for name in ("fuselage_plunge_amplitude", "fuselage_plunge_phase",
+                     "fuselage_pitch_amplitude", "fuselage_pitch_phase"):
+            if name in a:
+                shape[name] = number(a[name])
         for name in ("station", "bending_amplitude", "bending_phase", "twist_amplitude",
                      "twist_phase"):
             if name in sub:
@@ -284,6 +296,7 @@ def read_mode_shapes(group):
         shape["participation"] = table_rows(sub, "participation")
         if "station" in shape:
             shapes.append(shape)
+    shapes.sort(key=lambda x: x["crossing"])
     return shapes
 
 

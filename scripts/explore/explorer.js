@@ -1096,27 +1096,47 @@
       text: `${s.mode} ${s.kind} at ${fmt(s.velocity, "speed")} ${U.velocity}` })));
     if (!shapes.length) {
       clearChart("plot-shape");
+      $("shape-participation").replaceChildren();
+      $("shape-note").textContent = focus ? `${focus.id} has no crossing.` : "";
       return;
     }
     const s = shapes[Math.min(state.shape, shapes.length - 1)];
     select.value = String(shapes.indexOf(s));
     const unit = (k) => s[`${k}_units`] || "";
+    const p = s.eigenvalue || [];
+    $("shape-note").textContent = (s.fixture ? `TEST FIXTURE (${s.fixture}). ` : "") +
+      (isNum(p[0]) ? `Root p = ${fmt(p[0])} ${p[1] < 0 ? "−" : "+"} ${fmt(Math.abs(p[1]))}i ` +
+        `${U.frequency} at the refined crossing airspeed. ` : "") +
+      "Motion Re(x(s) e^{pt}): bending w/b (semichords) and twist φ (rad), scaled so the " +
+      "larger of the two is 1 at phase 0. " +
+      (isNum(s.fuselage_plunge_amplitude) ? `Fuselage: plunge w0/b ${fmt(s.fuselage_plunge_amplitude)} ` +
+        `at ${fmt(s.fuselage_plunge_phase)}°, pitch ${fmt(s.fuselage_pitch_amplitude)} rad at ` +
+        `${fmt(s.fuselage_pitch_phase)}°. ` : "") +
+      (s.rigid_body_known === false ? s.rigid_body_note : "");
     renderInto("plot-shape", (host, add) => {
       host.append(el("div", { class: "figure-title", text: `${focus.id}: ${s.mode} ${s.kind} at ` +
-        `${fmt(s.velocity, "speed")} ${U.velocity}` }), legend([{ label: "bending", color: "#1f77b4" },
-        { label: "twist", color: "#d62728", dash: "dash" }]));
+        `${fmt(s.velocity, "speed")} ${U.velocity}` }), legend([{ label: "bending w/b", color: "#1f77b4" },
+        { label: "twist φ", color: "#d62728", dash: "dash" }]));
       for (const [b, t, yl] of [["bending_amplitude", "twist_amplitude",
-        withUnit("amplitude", unit("bending_amplitude"))],
+        `amplitude (bending ${unit("bending_amplitude") || "1"}, twist ${unit("twist_amplitude") || "1"})`],
       ["bending_phase", "twist_phase", "phase (deg)"]]) {
         const lines = [[b, "#1f77b4", "solid"], [t, "#d62728", "dash"]].filter(([k]) => s[k])
           .map(([k, color, dash]) => ({ x: s.station, y: s[k], color, dash,
             meta: { kind: "shape", what: k, case: focus.id } }));
+        const markers = s.station.length === 1 ? lines.map((l) => ({ x: l.x, y: l.y, size: 5,
+          fill: l.color, stroke: l.color, meta: { kind: "shape-point", what: l.meta.what } })) : [];
         add(host, { height: 200, xLabel: withUnit("span station", unit("station")), yLabel: yl,
           x: { range: paddedLimits(s.station, [], [0, 1], 0.02) },
           y: { range: paddedLimits(lines.flatMap((l) => l.y), [0], [0, 1], 0.06) }, lines,
-          markers: [] });
+          markers });
       }
     });
+    const rows = (s.participation || []).filter((r) => isNum(r.participation));
+    $("shape-participation").replaceChildren(...(rows.length ? [el("h4",
+      { text: "Modal participation (share of the structural kinetic energy)" }),
+    smallTable(["retained mode", "participation", "amplitude", "phase (deg)"],
+      rows.map((r) => [r.mode, `${(100 * r.participation).toFixed(1)} %`, fmt(r.amplitude),
+        fmt(r.phase)]))] : []));
   }
 
   function renderTornado() {

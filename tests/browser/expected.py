@@ -49,9 +49,15 @@ def case_truth(g):
         c["sensitivities"] = [{"parameter": text(r["parameter"]), "normalised": float(r["normalised"])}
                               for r in g["sensitivities"][()]]
     if "crossing_modes" in g:
+        shapes = sorted(g["crossing_modes"].values(),
+                        key=lambda s: int(s.attrs.get("crossing", 0)))
         c["mode_shapes"] = [{"station": floats(s["station"][()]),
-                             "bending_amplitude": floats(s["bending_amplitude"][()])}
-                            for s in g["crossing_modes"].values()]
+                             "bending_amplitude": floats(s["bending_amplitude"][()]),
+                             "twist_amplitude": floats(s["twist_amplitude"][()]),
+                             "participation": {text(r["mode"]): float(r["participation"])
+                                               for r in s["participation"][()]}
+                             if "participation" in s else {}}
+                            for s in shapes]
     c["crossings"] = [{"mode": text(r["mode"]), "kind": text(r["kind"]),
                        "velocity": float(r["velocity"]),
                        "at_sweep_start": bool(r["at_sweep_start"])}

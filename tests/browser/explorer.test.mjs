@@ -272,11 +272,13 @@ for (const file of pages) {
         });
       }
 
-      await t.test("mode shapes and sensitivities only where the file holds them", async () => {
+      await t.test("mode shapes (real and fixture) and sensitivities only where the file holds them", async () => {
         const withSens = truth.cases.filter((c) => c.sensitivities);
         const withShape = truth.cases.filter((c) => c.mode_shapes);
         assert.equal(await page.isVisible("#sensitivity-panel"), withSens.length > 0);
         assert.equal(await page.isVisible("#mode-shape-panel"), withShape.length > 0);
+        if (truth.cases.some((c) => c.crossings.length))
+          assert.ok(withShape.length > 0, "the engine's crossing modes reach the page");
         if (withSens.length) {
           await page.selectOption("#sens-case", { label: withSens[0].id });
           const [tornado] = await plotData(page, "plot-tornado");
@@ -298,7 +300,17 @@ for (const file of pages) {
           assert.equal(bending.x.length, file.station.length);
           bending.x.forEach((x, j) => assert.ok(close(x, file.station[j]) &&
             close(bending.y[j], file.bending_amplitude[j]), `mode shape point ${j}`));
-          assert.ok(bending.drawn >= 0.75, "bending amplitude drawn");
+          assert.ok(bending.drawn >= 0.75 || file.station.length === 1, "bending amplitude drawn");
+          const twist = charts[0].lines.find((l) => l.meta.what === "twist_amplitude");
+          twist.y.forEach((y, j) => assert.ok(close(y, file.twist_amplitude[j]), `twist point ${j}`));
+          const shown = await page.$$eval("#shape-participation tbody tr", (trs) =>
+            trs.map((tr) => [...tr.children].map((td) => td.textContent)));
+          const want = Object.entries(file.participation);
+          assert.equal(shown.length, want.length, "one participation row per retained mode");
+          shown.forEach(([m, pct], j) => {
+            assert.equal(m, want[j][0]);
+            assert.ok(Math.abs(parseFloat(pct) - 100 * want[j][1]) <= 0.051, `participation of ${m}`);
+          });
           assert.ok(charts.every((c) => c.xLabel.includes("(ft)") || c.xLabel.includes("(m)")),
             "span station with its unit");
         }

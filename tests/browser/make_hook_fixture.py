@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """A test fixture for the explorer's hooks: a copy of a result file whose first case also holds
 the datasets later schema versions add (docs/EXPLORER.md, "Hooks"): a `sensitivities` table and
-one flutter mode shape under `crossing_modes/0`. The numbers are made up for the test and say so
-(attribute `fixture`); no result file written by ccflutter holds them today.
+one flutter mode shape under `crossing_modes/0` (replacing the case's real ones). The numbers are
+made up for the test and say so (attribute `fixture`); the real shapes are tested on the real
+pages.
 
 Usage: make_hook_fixture.py IN.h5 OUT.h5"""
 
@@ -27,6 +28,8 @@ def main():
                                ("value", "f8"), ("normalised", "f8")])
         d = g.create_dataset("sensitivities", data=rows)
         d.attrs["fixture"] = FIXTURE
+        if "crossing_modes" in g:  # the real shapes of the run: replaced by the made-up one
+            del g["crossing_modes"]
         shape = g.create_group("crossing_modes").create_group("0")
         shape.attrs.update({"mode": "1B", "kind": "flutter_onset", "velocity": 123.0,
                             "fixture": FIXTURE})
