@@ -191,6 +191,8 @@ if(CCFLUTTER_TESTS)
   add_test(NAME "scripts: explore.py decimation, outcomes, bad inputs and a hostile study YAML"
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/test_explore.py
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties("scripts: explore.py decimation, outcomes, bad inputs and a hostile study YAML"
+                       PROPERTIES ENVIRONMENT "CCFLUTTER=$<TARGET_FILE:ccflutter>")
   # The study explorer's pages in headless Chromium (tests/browser/, docs/EXPLORER.md): pages of
   # the reduced studies run here, and of the paper's results/*.h5 when `make paper` has made them.
   add_test(NAME "browser: explorer pages of the reduced studies in headless Chromium"

@@ -307,6 +307,45 @@ def read_sensitivities(group):
     return table_rows(group, "sensitivities")
 
 
+def outcomes_from_tables(f):
+    """The outcome table of the page from the study-level tables /study/outcomes/modes and
+    /study/outcomes/cases (docs/OUTCOMES.md), which the engine computed from the cases: case id
+    -> {"first": ..., "modes": {mode: ...}} in the form of derive_outcomes (plus the EAS
+    columns). None when the file has no such tables (files written before them)."""
+    if "study/outcomes/modes" not in f or "study/outcomes/cases" not in f:
+        return None
+    flag = lambda x: bool(x) if x is not None else False  # NaN (no event) reads as None
+    out = {}
+    for r in table_rows(f["study/outcomes"], "cases"):
+        kind = r.get("first_instability_kind") or ""
+        first = None
+        if kind.endswith("_onset"):
+            first = {"velocity": r.get("first_instability_tas"),
+                     "velocity_eas": r.get("first_instability_eas"),
+                     "mode": r.get("first_instability_mode"), "kind": kind.split("_")[0],
+                     "frequency": r.get("first_instability_frequency"),
+                     "mach": r.get("first_instability_mach"),
+                     "at_sweep_start": flag(r.get("first_instability_at_sweep_start"))}
+        out[r.get("case_id")] = {"first": first, "modes": {}}
+    for r in table_rows(f["study/outcomes"], "modes"):
+        entry = out.setdefault(r.get("case_id"), {"first": None, "modes": {}})
+        entry["modes"][r.get("mode")] = {
+            "flutter_onset": r.get("flutter_onset_tas"),
+            "flutter_onset_eas": r.get("flutter_onset_eas"),
+            "flutter_onset_frequency": r.get("flutter_onset_frequency"),
+            "flutter_onset_mach": r.get("flutter_onset_mach"),
+            "flutter_onset_at_start": flag(r.get("flutter_onset_at_sweep_start")),
+            "flutter_recovery": r.get("flutter_recovery_tas"),
+            "divergence_onset": r.get("divergence_onset_tas"),
+            "divergence_onset_eas": r.get("divergence_onset_eas"),
+            "divergence_onset_at_start": flag(r.get("divergence_onset_at_sweep_start")),
+            "divergence_recovery": r.get("divergence_recovery_tas"),
+            "min_damping": r.get("min_damping"),
+            "min_damping_velocity": r.get("min_damping_tas"),
+            "required_damping": r.get("required_structural_damping")}
+    return out
+
+
 def read_study_outcomes(f):
     """The study-level outcome table, when the file holds it (the design-space issue adds
     /study/outcomes). Returned as raw rows for the page to show instead of the derived table;
@@ -440,6 +479,11 @@ def read_result(path):
                 cid = text(g.attrs.get("id", g.name.rsplit("/", 1)[-1]))
                 cases.append(read_case(g, rows.get(cid, i), swept))
             study_outcomes = read_study_outcomes(f)
+            from_tables = outcomes_from_tables(f)
+            if from_tables is not None:  # the engine's study-level table, where it exists
+                for case in cases:
+                    if case["id"] in from_tables and case["status"] == "ok":
+                        case["outcomes"] = from_tables[case["id"]]
         except InputError:
             raise
         except (OSError, KeyError, ValueError, TypeError, IndexError) as e:
@@ -456,7 +500,8 @@ def read_result(path):
                       "file": path.name, "study_yaml": study_yaml, "attrs": attrs},
             "units": units, "swept": swept, "cases": cases,
             "study_outcomes": study_outcomes,
-            "outcome_source": ("/study/outcomes" if study_outcomes is not None else
+            "outcome_source": ("/study/outcomes/modes and /study/outcomes/cases (computed by the "
+                               "engine)" if from_tables is not None else
                                "derived by explore.py from each case's crossings and "
                                "min_damping tables")}
 

@@ -437,6 +437,8 @@
     ["flutter_onset", "flutter onset", U.velocity, "speed", "flutter_onset_at_start"],
     ["flutter_onset_frequency", "onset frequency", U.frequency, "freq"],
     ["flutter_onset_mach", "onset Mach", "1", "mach"],
+    ...(data.outcome_source.startsWith("/study/outcomes")
+      ? [["flutter_onset_eas", "onset EAS", U.velocity, "speed", "flutter_onset_at_start"]] : []),
     ["flutter_recovery", "last flutter recovery", U.velocity, "speed"],
     ["divergence_onset", "divergence onset", U.velocity, "speed", "divergence_onset_at_start"],
     ["divergence_recovery", "last divergence recovery", U.velocity, "speed"],
@@ -1106,7 +1108,9 @@
     const p = s.eigenvalue || [];
     $("shape-note").textContent = (s.fixture ? `TEST FIXTURE (${s.fixture}). ` : "") +
       (isNum(p[0]) ? `Root p = ${fmt(p[0])} ${p[1] < 0 ? "−" : "+"} ${fmt(Math.abs(p[1]))}i ` +
-        `${U.frequency} at the refined crossing airspeed. ` : "") +
+        `${U.frequency} at ${(focus.crossings[s.crossing] || {}).at_sweep_start
+          ? "the first airspeed (the sweep starts unstable)" : "the refined crossing airspeed"}. `
+        : "") +
       "Motion Re(x(s) e^{pt}): bending w/b (semichords) and twist φ (rad), scaled so the " +
       "larger of the two is 1 at phase 0. " +
       (isNum(s.fuselage_plunge_amplitude) ? `Fuselage: plunge w0/b ${fmt(s.fuselage_plunge_amplitude)} ` +
@@ -1118,7 +1122,7 @@
         `${fmt(s.velocity, "speed")} ${U.velocity}` }), legend([{ label: "bending w/b", color: "#1f77b4" },
         { label: "twist φ", color: "#d62728", dash: "dash" }]));
       for (const [b, t, yl] of [["bending_amplitude", "twist_amplitude",
-        `amplitude (bending ${unit("bending_amplitude") || "1"}, twist ${unit("twist_amplitude") || "1"})`],
+        "amplitude (w/b; rad)"],
       ["bending_phase", "twist_phase", "phase (deg)"]]) {
         const lines = [[b, "#1f77b4", "solid"], [t, "#d62728", "dash"]].filter(([k]) => s[k])
           .map(([k, color, dash]) => ({ x: s.station, y: s[k], color, dash,

@@ -10,9 +10,11 @@ Usage: /usr/bin/python3 tests/scripts/test_explore.py [-v]   (ctest runs it from
 import contextlib
 import io
 import json
+import os
 import pathlib
 import re
 import shutil
+import subprocess
 import sys
 import tempfile
 import unittest
@@ -119,6 +121,40 @@ class Outcomes(unittest.TestCase):
                     np.testing.assert_allclose(cv["damping"], g["damping"][:, j], rtol=1e-6)
         self.assertEqual([s["key"] for s in data["swept"]], ["wing.sweep", "wing.blowing"])
         self.assertEqual(data["swept"][0]["unit"], "deg")
+
+
+    def test_study_outcome_tables_equal_the_derived_outcomes(self):
+        # A result file of this build holds /study/outcomes: the page takes its table from there,
+        # and those numbers must be the ones derived from each case's own tables.
+        keys = ["flutter_onset", "flutter_onset_frequency", "flutter_onset_mach",
+                "flutter_onset_at_start", "flutter_recovery", "divergence_onset",
+                "divergence_onset_at_start", "divergence_recovery", "min_damping",
+                "min_damping_velocity", "required_damping"]
+        exe = os.environ.get("CCFLUTTER", str(ROOT / "build" / "ccflutter"))
+        self.assertTrue(os.access(exe, os.X_OK), f"no ccflutter at {exe} (set CCFLUTTER)")
+        compared = 0
+        tmp = pathlib.Path(tempfile.mkdtemp())
+        self.addCleanup(shutil.rmtree, tmp)
+        for name in ("reg_fig06_cantilever_high_blowing", "reg_fig08_aircraft_high_blowing",
+                     "reg_fig10_aircraft_sweep_at_cg", "reg_r09_static_stability"):
+            path = tmp / f"{name}.h5"
+            subprocess.run([exe, "run", str(ROOT / "tests" / "regression" / "studies" / f"{name}.yaml"),
+                            "-q", "--no-cache", "-o", str(path)], check=True)
+            data = explore.read_result(path)
+            self.assertTrue(data["outcome_source"].startswith("/study/outcomes"), path.name)
+            for c in data["cases"]:
+                derived = explore.derive_outcomes(c["labels"], c["crossings"], c["min_damping"])
+                for mode, o in derived["modes"].items():
+                    table = c["outcomes"]["modes"][mode]
+                    for k in keys:
+                        self.assertEqual(table[k], o[k], f"{path.name} {c['id']} {mode} {k}")
+                    compared += 1
+                first, want = c["outcomes"]["first"], derived["first"]
+                self.assertEqual(first is None, want is None, f"{path.name} {c['id']}")
+                if want:
+                    self.assertEqual(first["velocity"], want["velocity"])
+                    self.assertEqual(first["kind"], want["kind"])
+        self.assertGreater(compared, 30)
 
 
 class Inputs(unittest.TestCase):
