@@ -40,6 +40,7 @@
   const state = {
     selected: new Set(), mode: null, sort: { col: null, dir: 1 }, filters: {}, global: "",
     focus: null, outcome: null, trendX: 0, trendGroup: "auto", mapX: 0, mapY: 1, shape: 0,
+    limit: null, stable: null,
     sensCase: null,
   };
 
@@ -177,6 +178,24 @@
       ctx.fillStyle = c.color;
       ctx.fillRect(Math.min(x0, x1) + 1, Math.min(y0, y1) + 1, Math.abs(x1 - x0) - 2,
         Math.abs(y1 - y0) - 2);
+      if (c.hatch) { // the stable side of a limit: white diagonal hatching
+        ctx.save();
+        ctx.beginPath();
+        ctx.rect(Math.min(x0, x1) + 1, Math.min(y0, y1) + 1, Math.abs(x1 - x0) - 2,
+          Math.abs(y1 - y0) - 2);
+        ctx.clip();
+        ctx.strokeStyle = "rgba(255,255,255,0.75)";
+        ctx.lineWidth = 1.5 * uPlot.pxRatio;
+        const step = 7 * uPlot.pxRatio, l = Math.min(x0, x1), t = Math.min(y0, y1);
+        const w = Math.abs(x1 - x0), h = Math.abs(y1 - y0);
+        ctx.beginPath();
+        for (let d = -h; d < w; d += step) {
+          ctx.moveTo(l + d, t + h);
+          ctx.lineTo(l + d + h, t);
+        }
+        ctx.stroke();
+        ctx.restore();
+      }
     }
     const line = (x0, y0, x1, y1, l) => {
       ctx.beginPath();
@@ -200,6 +219,16 @@
     ctx.beginPath();
     ctx.rect(b.left - 6 * r0, b.top - 6 * r0, b.width + 12 * r0, b.height + 12 * r0);
     ctx.clip();
+    for (const g of spec.segments || []) { // contour lines: [x0, y0, x1, y1] in data units
+      ctx.beginPath();
+      ctx.strokeStyle = g.color || "#000";
+      ctx.lineWidth = (g.width || 2) * r0;
+      for (const [x0, y0, x1, y1] of g.lines) {
+        ctx.moveTo(u.valToPos(x0, "x", true), u.valToPos(y0, "y", true));
+        ctx.lineTo(u.valToPos(x1, "x", true), u.valToPos(y1, "y", true));
+      }
+      ctx.stroke();
+    }
     for (const m of spec.markers || []) {
       for (let j = 0; j < m.x.length; j++) {
         if (!isNum(m.x[j]) || !isNum(m.y[j])) continue;
@@ -999,6 +1028,38 @@
     return e;
   }
 
+  /** Marching squares: the segments where the values v[i][j] at grid points (xs[i], ys[j])
+   * meet `limit`, linear along each grid edge; squares with a missing corner are skipped. A
+   * saddle (four crossings) joins them in edge order. */
+  function contourSegments(xs, ys, v, limit) {
+    const segs = [];
+    const f = (i, j) => (isNum(v[i][j]) ? v[i][j] - limit : null);
+    const cut = (xa, ya, fa, xb, yb, fb) => {
+      const t = fa / (fa - fb);
+      return [xa + t * (xb - xa), ya + t * (yb - ya)];
+    };
+    for (let i = 0; i + 1 < xs.length; i++)
+      for (let j = 0; j + 1 < ys.length; j++) {
+        const c = [[i, j], [i + 1, j], [i + 1, j + 1], [i, j + 1]];
+        const fs = c.map(([a, b]) => f(a, b));
+        if (fs.some((x) => x === null)) continue;
+        const pts = [];
+        for (let k = 0; k < 4; k++) {
+          const [a, b] = c[k], [a2, b2] = c[(k + 1) % 4];
+          const fa = fs[k], fb = fs[(k + 1) % 4];
+          if ((fa < 0) !== (fb < 0))
+            pts.push(cut(xs[a], ys[b], fa, xs[a2], ys[b2], fb));
+        }
+        for (let k = 0; k + 1 < pts.length; k += 2) segs.push([...pts[k], ...pts[k + 1]]);
+      }
+    return segs;
+  }
+
+  /** The stable side by default: below for a required damping, above for speeds and damping. */
+  function defaultStableSide(o) {
+    return /required/.test(o.id) ? "below" : "above";
+  }
+
   function renderMap() {
     const sx = data.swept[state.mapX], sy = data.swept[state.mapY];
     const o = outcomeOf(state.outcome);
@@ -1058,6 +1119,25 @@
           hover: (j) => pts[j].map((p) => pointText(cases[p], o)).join("; "),
           pick: (j) => pts[j] });
       }
+      if (filled && isNum(state.limit)) {
+        // The contour where the outcome meets the limit over the grid of swept values (cell
+        // centres; a text parameter by its position), and the stable side hatched.
+        const xs = distinctValues(sx).map((_, i) => (sx.numeric ? distinctValues(sx)[i] : i));
+        const ys = distinctValues(sy).map((_, j) => (sy.numeric ? distinctValues(sy)[j] : j));
+        const grid = xs.map(() => ys.map(() => null));
+        cases.forEach((c) => {
+          const v = o.value(c);
+          grid[xs.indexOf(axisPos(sx, c))][ys.indexOf(axisPos(sy, c))] = isNum(v) ? v : null;
+        });
+        const side = state.stable || defaultStableSide(o);
+        $("map-stable").value = side;
+        for (const cell of spec.cells) {
+          const v = o.value(cases[cell.pick[0]]);
+          cell.hatch = isNum(v) && (side === "above" ? v >= state.limit : v <= state.limit);
+        }
+        spec.segments = [{ color: "#d00", width: 2.5, lines: contourSegments(xs, ys, grid, state.limit),
+          meta: { kind: "contour", limit: state.limit, stable: side } }];
+      }
       const sel = selectedPositions();
       spec.markers.push({ x: sel.map((p) => axisPos(sx, cases[p])),
         y: sel.map((p) => axisPos(sy, cases[p])), size: filled ? 14 : 11, stroke: "#d00",
@@ -1070,7 +1150,11 @@
     $("map-note").textContent = (shared ? `${shared} point(s) hold more than one case (the ` +
       "other swept parameters differ; the colour is the last one's): a click there selects " +
       "all of them. " : "") + "Grey: no value (for example no such crossing in the sweep). " +
-      "Red rings: selected cases.";
+      "Red rings: selected cases." + (isNum(state.limit) ? (filled ? ` Red line: where the ` +
+      `outcome equals the limit ${fmt(state.limit, o.kind)} (linear between the swept values; ` +
+      `cells without a value are left out); hatched: the stable side ` +
+      `(${state.stable || defaultStableSide(o)} the limit).` : " The limit contour needs a " +
+      "filled map (one case per point).") : "");
   }
 
   function renderDesign() {
@@ -1315,6 +1399,15 @@
             state[key] = Number(e.target.value);
             renderMap();
           });
+        $("map-limit").addEventListener("change", (e) => {
+          const x = parseFloat(e.target.value);
+          state.limit = Number.isFinite(x) ? x : null;
+          renderMap();
+        });
+        $("map-stable").addEventListener("change", (e) => {
+          state.stable = e.target.value;
+          renderMap();
+        });
       }
       refreshOutcomeSelect();
       $("outcome-select").addEventListener("change", (e) => {

@@ -58,6 +58,8 @@ def case_truth(g):
                                                for r in s["participation"][()]}
                              if "participation" in s else {}}
                             for s in shapes]
+    c["required"] = {text(r["mode"]): float(r["required_structural_damping"])
+                     for r in g["min_damping"][()]} if "min_damping" in g else {}
     c["crossings"] = [{"mode": text(r["mode"]), "kind": text(r["kind"]),
                        "velocity": float(r["velocity"]),
                        "at_sweep_start": bool(r["at_sweep_start"])}

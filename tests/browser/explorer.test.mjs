@@ -235,6 +235,64 @@ for (const file of pages) {
       }
 
       if (truth.swept_keys.length >= 2) {
+        await t.test("the map's contour at a limit lies where the outcome meets it", async () => {
+          const [map0] = await plotData(page, "plot-map");
+          if (!map0 || !map0.cells.length) return; // points, not a filled map: no contour
+          await page.selectOption("#outcome-select", "mode:required_damping");
+          const info = await page.evaluate(() => {
+            const x = window.ccflutterExplorer, s = x.state, d = x.data;
+            return { mode: s.mode, sx: d.swept[s.mapX], sy: d.swept[s.mapY],
+              params: Object.fromEntries(d.cases.map((c) => [c.id, c.params])) };
+          });
+          const [map] = await plotData(page, "plot-map");
+          // Positions: a numeric parameter's value; a text one's category index (cell centre).
+          const pos = map.cells.map((c) => ({ id: c.meta.case,
+            x: info.sx.numeric ? info.params[c.meta.case][info.sx.key] : c.x,
+            y: info.sy.numeric ? info.params[c.meta.case][info.sy.key] : c.y,
+            v: truth.cases.find((k) => k.id === c.meta.case).required[info.mode] }));
+          const distinct = [...new Set(pos.map((p) => p.v).filter(Number.isFinite))].sort((a, b) => a - b);
+          if (distinct.length < 2) return;
+          const k = Math.floor((distinct.length - 1) / 2);
+          const limit = (distinct[k] + distinct[k + 1]) / 2;
+          await page.$eval("#map-limit", (e, v) => {
+            e.value = String(v);
+            e.dispatchEvent(new Event("change"));
+          }, limit);
+          const spec = await page.evaluate(() => {
+            const sp = window.ccflutterExplorer.charts["plot-map"][0].spec;
+            return { segments: sp.segments, hatch: sp.cells.map((c) => [c.meta.case, !!c.hatch]) };
+          });
+          // Expected: a point on every grid edge between neighbouring cases whose values
+          // straddle the limit, at the linear interpolation.
+          const xs = [...new Set(pos.map((p) => p.x))].sort((a, b) => a - b);
+          const ys = [...new Set(pos.map((p) => p.y))].sort((a, b) => a - b);
+          const at = (x, y) => pos.find((p) => p.x === x && p.y === y);
+          const want = [];
+          const edge = (a, b) => {
+            if (a && b && (a.v < limit) !== (b.v < limit)) {
+              const t = (limit - a.v) / (b.v - a.v);
+              want.push([a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)]);
+            }
+          };
+          xs.forEach((x, i) => ys.forEach((y, j) => {
+            if (i + 1 < xs.length) edge(at(x, y), at(xs[i + 1], y));
+            if (j + 1 < ys.length) edge(at(x, y), at(x, ys[j + 1]));
+          }));
+          assert.ok(want.length >= 2, "the limit splits the grid");
+          const got = spec.segments[0].lines.flatMap((l) => [[l[0], l[1]], [l[2], l[3]]]);
+          const same = (p, q) => Math.abs(p[0] - q[0]) <= 1e-9 * (1 + Math.abs(q[0])) &&
+            Math.abs(p[1] - q[1]) <= 1e-9 * (1 + Math.abs(q[1]));
+          for (const w of want) assert.ok(got.some((g) => same(g, w)), `contour through ${w}`);
+          for (const g of got) assert.ok(want.some((w) => same(g, w)), `no stray point ${g}`);
+          // Required damping: the stable side is at or below the limit.
+          for (const [id, hatched] of spec.hatch)
+            assert.equal(hatched, pos.find((p) => p.id === id).v <= limit, `stable side of ${id}`);
+          await page.$eval("#map-limit", (e) => {
+            e.value = "";
+            e.dispatchEvent(new Event("change"));
+          });
+        });
+
         await t.test("a map click selects the matching case", async () => {
           const [map] = await plotData(page, "plot-map");
           assert.ok(map, "map drawn");
