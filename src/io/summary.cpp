@@ -1,5 +1,6 @@
 #include "ccflutter/io/summary.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -39,6 +40,15 @@ json crossings_json(const ResultCase& c) {
               {"mach", x.mach},         {"damping_threshold", x.damping_threshold},
               {"velocity_eas", eas_json(c, x.velocity)}};
     if (x.at_sweep_start) j["at_sweep_start"] = true;  // DESIGN §3: present only when true
+    // The mode there (DESIGN §5 crossing_modes): share of each retained mode.
+    const auto row = static_cast<int>(out.size());
+    for (const auto& m : r.crossing_modes)
+      if (m.crossing == row) {
+        json share = json::object();
+        for (std::size_t i = 0; i < m.coordinate.size(); ++i)
+          share[m.coordinate[i]] = m.participation(static_cast<int>(i));
+        j["participation"] = share;
+      }
     out.push_back(j);
   }
   return out;
@@ -102,19 +112,38 @@ std::string eas_text(const ResultCase& c, double tas) {
   return std::isnan(eas) ? "-" : fmt::format("{:.7g}", eas);
 }
 
+/// The retained modes with at least 5 % of the mode's energy at crossing k, largest first
+/// ("1B 80% 1T 20%"); "" when no shape is stored.
+std::string shape_text(const stability::CaseResult& r, int k) {
+  for (const auto& m : r.crossing_modes) {
+    if (m.crossing != k) continue;
+    std::vector<std::pair<double, std::string>> shares;
+    for (std::size_t i = 0; i < m.coordinate.size(); ++i)
+      shares.emplace_back(m.participation(static_cast<int>(i)), m.coordinate[i]);
+    std::stable_sort(shares.begin(), shares.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    std::string text;
+    for (const auto& [share, label] : shares)
+      if (share >= 0.05) text += fmt::format("{}{} {:.0f}%", text.empty() ? "" : " ", label, 100 * share);
+    return m.rigid_body_known ? text : text + " (elastic part)";
+  }
+  return "";
+}
+
 std::string crossings_text(const ResultCase& c, const std::string& v) {
   const auto& r = c.result;
   if (r.crossings.empty()) return "  crossings: none\n";
   std::string out =
-      fmt::format("  crossings\n    {:<6} {:<20} {:>16} {:>17} {:>8} {:>10} {:>14}\n", "mode", "kind",
+      fmt::format("  crossings\n    {:<6} {:<20} {:>16} {:>17} {:>8} {:>10} {:>14}  {}\n", "mode", "kind",
                   "velocity [" + v + "]", "frequency [rad/s]", "mach", "threshold",
-                  "EAS [" + v + "]");
+                  "EAS [" + v + "]", "mode shape");
   bool at_start = false;
-  for (const auto& x : r.crossings) {
+  for (std::size_t k = 0; k < r.crossings.size(); ++k) {
+    const auto& x = r.crossings[k];
     // velocities to 7 digits: crossings are refined to 1e-6 relative; + 0.0 shows -0 as 0
-    out += fmt::format("    {:<6} {:<20} {:>15.7g}{} {:>17.6g} {:>8.4f} {:>10.4g} {:>14}\n", x.mode,
+    out += fmt::format("    {:<6} {:<20} {:>15.7g}{} {:>17.6g} {:>8.4f} {:>10.4g} {:>14}  {}\n", x.mode,
                        stability::to_string(x.kind), x.velocity, x.at_sweep_start ? "*" : " ",
-                       x.frequency, x.mach, x.damping_threshold + 0.0, eas_text(c, x.velocity));
+                       x.frequency, x.mach, x.damping_threshold + 0.0, eas_text(c, x.velocity),
+                       shape_text(r, static_cast<int>(k)));
     at_start = at_start || x.at_sweep_start;
   }
   if (at_start) out += "    * unstable at the first airspeed of the sweep\n";

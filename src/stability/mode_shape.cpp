@@ -146,8 +146,10 @@ void fill_shape(const AeroelasticModel& model, CrossingMode& m) {
   m.modal /= ref;
   m.bending /= ref;
   m.twist /= ref;
-  m.plunge /= ref;
-  m.pitch /= ref;
+  if (s.model.rigid_dofs == 2) {  // else exactly 0 (not a signed zero from 0 / ref)
+    m.plunge /= ref;
+    m.pitch /= ref;
+  }
 }
 
 }  // namespace ccflutter::stability

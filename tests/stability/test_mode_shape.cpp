@@ -10,8 +10,10 @@
 #include <limits>
 
 #include <Eigen/Eigenvalues>
+#include <fmt/format.h>
 
 #include "ccflutter/io/result_file.hpp"
+#include "ccflutter/io/summary.hpp"
 #include "ccflutter/stability/aeroelastic_system.hpp"
 #include "ccflutter/stability/analysis.hpp"
 #include "ccflutter/stability/model_builder.hpp"
@@ -128,6 +130,21 @@ TEST_CASE("Goland wing: the flutter mode at the refined crossing is the state ma
   // The cantilever's root does not move.
   CHECK(std::abs(m->bending(0)) == 0.0);
   CHECK(std::abs(m->twist(0)) == 0.0);
+
+  // summary --json gives each crossing's participation, the text the modes above 5 %.
+  io::ResultFile file;
+  io::ResultCase c;
+  c.id = "goland";
+  c.result = r;
+  file.cases.push_back(c);
+  const auto json = io::summary_json(file);
+  const auto& share = json["cases"][0]["crossings"][m->crossing]["participation"];
+  CHECK(share["1B"].get<double>() == b1);
+  CHECK(share["1T"].get<double>() == t1);
+  REQUIRE(b1 > t1);  // largest first
+  const std::string line = fmt::format("1B {:.0f}% 1T {:.0f}%", 100 * b1, 100 * t1);
+  INFO(io::summary_text(file));
+  CHECK(io::summary_text(file).find(line) != std::string::npos);
 }
 
 TEST_CASE("crossing modes do not depend on the output grid", "[stability][mode_shape]") {
@@ -150,7 +167,7 @@ TEST_CASE("crossing modes do not depend on the output grid", "[stability][mode_s
   }
 }
 
-TEST_CASE("Hodges-Pierce section: flutter couples both section modes; the divergence shape is the "
+TEST_CASE("Hodges-Pierce section: flutter couples both section modes, the divergence shape is the "
           "static vector of T(0)", "[stability][mode_shape]") {
   const auto def = load("tests/data/configs/hodges_pierce.yaml");
   const auto r = stability::analyse_case(def);
@@ -168,6 +185,18 @@ TEST_CASE("Hodges-Pierce section: flutter couples both section modes; the diverg
   CHECK(f->participation(1) > 0.05);
   CHECK(std::abs(std::sin(std::arg(f->twist(0) / f->bending(0)))) > 0.05);
 
+  // A cache entry of the case reads back (its checksum covers the shapes: no signed zero or
+  // other bit may change on the way).
+  {
+    io::ResultCase c;
+    c.id = "section";
+    c.result = r;
+    const auto dir = testing::temp_dir("mode_shape_entry");
+    io::write_case_entry((dir / "e.h5").string(), c);
+    CHECK(io::read_case_entry((dir / "e.h5").string()).result.crossing_modes.size() == r.crossing_modes.size());
+    std::filesystem::remove_all(dir);
+  }
+
   const auto* d = shape_of(r, CrossingKind::DivergenceOnset);
   REQUIRE(d != nullptr);
   CHECK(std::abs(d->eigenvalue) < 1e-6);
@@ -182,7 +211,7 @@ TEST_CASE("Hodges-Pierce section: flutter couples both section modes; the diverg
   CHECK(std::abs(ratio.imag()) < 1e-9);
 }
 
-TEST_CASE("aircraft: crossing modes are state-matrix eigenvectors with the fuselage motion; shapes "
+TEST_CASE("aircraft: crossing modes are state-matrix eigenvectors with the fuselage motion, shapes "
           "round-trip through the result file bit for bit", "[stability][mode_shape]") {
   // The paper's aircraft with high blowing (reduced regression study): 1B and 2B flutter humps,
   // the short period unstable (real) from the first airspeed and recovering at 393 ft/s.
