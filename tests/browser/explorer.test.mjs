@@ -268,17 +268,24 @@ for (const file of pages) {
           const ys = [...new Set(pos.map((p) => p.y))].sort((a, b) => a - b);
           const at = (x, y) => pos.find((p) => p.x === x && p.y === y);
           const want = [];
-          const edge = (a, b) => {
-            if (a && b && (a.v < limit) !== (b.v < limit)) {
+          // The page contours only grid squares whose four corners hold a case: an edge gets a
+          // point when a square beside it is complete.
+          const full = (i, j) => i >= 0 && j >= 0 && i + 1 < xs.length && j + 1 < ys.length &&
+            [[i, j], [i + 1, j], [i, j + 1], [i + 1, j + 1]].every(([a, b]) =>
+              Number.isFinite((at(xs[a], ys[b]) || {}).v));
+          const edge = (a, b, squares) => {
+            if (a && b && squares.some(([i, j]) => full(i, j)) && (a.v < limit) !== (b.v < limit)) {
               const t = (limit - a.v) / (b.v - a.v);
               want.push([a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)]);
             }
           };
           xs.forEach((x, i) => ys.forEach((y, j) => {
-            if (i + 1 < xs.length) edge(at(x, y), at(xs[i + 1], y));
-            if (j + 1 < ys.length) edge(at(x, y), at(x, ys[j + 1]));
+            if (i + 1 < xs.length) edge(at(x, y), at(xs[i + 1], y), [[i, j - 1], [i, j]]);
+            if (j + 1 < ys.length) edge(at(x, y), at(x, ys[j + 1]), [[i - 1, j], [i, j]]);
           }));
-          assert.ok(want.length >= 2, "the limit splits the grid");
+          if (pos.length === xs.length * ys.length) // a complete grid: the limit splits it
+            assert.ok(want.length >= 2, "the limit splits the grid");
+          if (!want.length) return; // no complete square straddles the limit
           const got = spec.segments[0].lines.flatMap((l) => [[l[0], l[1]], [l[2], l[3]]]);
           const same = (p, q) => Math.abs(p[0] - q[0]) <= 1e-9 * (1 + Math.abs(q[0])) &&
             Math.abs(p[1] - q[1]) <= 1e-9 * (1 + Math.abs(q[1]));
@@ -335,7 +342,8 @@ for (const file of pages) {
         const withShape = truth.cases.filter((c) => c.mode_shapes);
         assert.equal(await page.isVisible("#sensitivity-panel"), withSens.length > 0);
         assert.equal(await page.isVisible("#mode-shape-panel"), withShape.length > 0);
-        if (truth.cases.some((c) => c.crossings.length))
+        // Files this build wrote (not an older make paper's): every crossing has its mode.
+        if (process.env.FRESH === "1" && truth.cases.some((c) => c.crossings.length))
           assert.ok(withShape.length > 0, "the engine's crossing modes reach the page");
         if (withSens.length) {
           await page.selectOption("#sens-case", { label: withSens[0].id });

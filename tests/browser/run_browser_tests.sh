@@ -73,7 +73,11 @@ fi
   exit 1
 }
 cd "$src"
-PAGES="$work/pages" EXPECTED="$work/expected.json" SHOTS="$work/screenshots" \
+# FRESH: the result files were written here by this build (not results/ of an older make paper),
+# so they must hold everything this build writes (the crossing modes).
+fresh=1
+[[ "$mode" == "--paper" ]] && fresh=0
+FRESH=$fresh PAGES="$work/pages" EXPECTED="$work/expected.json" SHOTS="$work/screenshots" \
   node --test --test-reporter=spec tests/browser/explorer.test.mjs
 rc=$?
 echo "browser tests: pages in $work/pages, screenshots in $work/screenshots"
