@@ -216,6 +216,47 @@ h5::Table min_damping_table(const std::vector<stability::MinDamping>& rows) {
           Column::of_doubles("required_structural_damping", required)};
 }
 
+std::string quantity_units(const std::string& quantity, const std::string& velocity_units) {
+  return quantity == "least_damping" || quantity == "required_structural_damping" ? "1"
+                                                                                   : velocity_units;
+}
+
+/// analysis.sensitivities (MODEL.md §7): one row per event quantity and parameter.
+h5::Table sensitivities_table(const std::vector<stability::Sensitivity>& rows,
+                              const std::string& velocity_units) {
+  std::vector<std::string> parameter, quantity, mode, status, parameter_units, y_units, d_units;
+  std::vector<double> value, normalised, theta, step, at, y;
+  for (const auto& x : rows) {
+    parameter.push_back(x.parameter);
+    quantity.push_back(x.quantity);
+    mode.push_back(x.mode);
+    value.push_back(x.derivative);
+    normalised.push_back(x.normalised);
+    status.push_back(x.status);
+    parameter_units.push_back(x.parameter_units);
+    theta.push_back(x.parameter_value);
+    step.push_back(x.step);
+    at.push_back(x.event_velocity);
+    y.push_back(x.quantity_value);
+    y_units.push_back(quantity_units(x.quantity, velocity_units));
+    d_units.push_back(y_units.back() + " per " +
+                      (x.parameter_units.empty() ? "config unit" : x.parameter_units));
+  }
+  return {Column::of_strings("parameter", parameter),
+          Column::of_strings("quantity", quantity),
+          Column::of_strings("mode", mode),
+          Column::of_doubles("value", value),
+          Column::of_doubles("normalised", normalised),
+          Column::of_strings("status", status),
+          Column::of_doubles("parameter_value", theta),
+          Column::of_strings("parameter_units", parameter_units),
+          Column::of_doubles("step", step),
+          Column::of_doubles("event_velocity", at),
+          Column::of_doubles("quantity_value", y),
+          Column::of_strings("quantity_units", y_units),
+          Column::of_strings("value_units", d_units)};
+}
+
 void write_modes_and_tables(const Group& g, const CaseResult& r) {
   const std::string v_units = unit_names(r.units).velocity;
   set_units(g.write_strings("mode_label", r.mode_label), "");
@@ -226,6 +267,12 @@ void write_modes_and_tables(const Group& g, const CaseResult& r) {
   set_units(g.write_table("min_damping", min_damping_table(r.min_damping)),
             fmt::format("damping [1], velocity [{}], required_structural_damping [1]", v_units));
   set_units(g.write_strings("notes", r.notes), "");
+  if (!r.sensitivities.empty())
+    set_units(g.write_table("sensitivities", sensitivities_table(r.sensitivities, v_units)),
+              fmt::format("value [value_units: quantity_units per parameter_units], normalised "
+                          "[1: parameter_value / quantity_value * value], parameter_value and step "
+                          "[parameter_units], event_velocity [{}], quantity_value [quantity_units]",
+                          v_units));
 }
 
 void write_case_group(const Group& cases, const ResultCase& c) {
@@ -286,6 +333,29 @@ std::vector<stability::MinDamping> read_min_damping(const Group& g) {
   return out;
 }
 
+std::vector<stability::Sensitivity> read_sensitivities(const Group& g) {
+  if (!g.contains("sensitivities")) return {};  // not asked for (or a file from before them)
+  Dataset d = g.open_dataset("sensitivities");
+  const h5::Table t = d.read_table();
+  using K = Column::Kind;
+  const auto& parameter = column(d, t, "parameter", K::String).strings;
+  const auto& quantity = column(d, t, "quantity", K::String).strings;
+  const auto& mode = column(d, t, "mode", K::String).strings;
+  const auto& value = column(d, t, "value", K::Double).doubles;
+  const auto& normalised = column(d, t, "normalised", K::Double).doubles;
+  const auto& status = column(d, t, "status", K::String).strings;
+  const auto& theta = column(d, t, "parameter_value", K::Double).doubles;
+  const auto& units = column(d, t, "parameter_units", K::String).strings;
+  const auto& step = column(d, t, "step", K::Double).doubles;
+  const auto& at = column(d, t, "event_velocity", K::Double).doubles;
+  const auto& y = column(d, t, "quantity_value", K::Double).doubles;
+  std::vector<stability::Sensitivity> out;
+  for (std::size_t k = 0; k < parameter.size(); ++k)
+    out.push_back({parameter[k], units[k], theta[k], step[k], quantity[k], mode[k], at[k], y[k],
+                   value[k], normalised[k], status[k]});
+  return out;
+}
+
 void read_case_attributes(const Group& g, ResultCase& c) {
   CaseResult& r = c.result;
   c.id = g.read_string_attribute("id");
@@ -327,6 +397,7 @@ ResultCase read_case_group(const Group& g) {
   r.crossings = read_crossings(g);
   r.min_damping = read_min_damping(g);
   r.notes = g.open_dataset("notes").read_strings();
+  r.sensitivities = read_sensitivities(g);
   return c;
 }
 

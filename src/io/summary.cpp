@@ -32,6 +32,24 @@ json crossings_json(const stability::CaseResult& r) {
   return out;
 }
 
+/// analysis.sensitivities (MODEL.md §7); NaN (undefined: see status) is written as null.
+json sensitivities_json(const stability::CaseResult& r) {
+  json out = json::array();
+  for (const auto& x : r.sensitivities)
+    out.push_back({{"parameter", x.parameter},
+                   {"parameter_units", x.parameter_units},
+                   {"parameter_value", x.parameter_value},
+                   {"step", x.step},
+                   {"quantity", x.quantity},
+                   {"mode", x.mode},
+                   {"event_velocity", x.event_velocity},
+                   {"quantity_value", x.quantity_value},
+                   {"derivative", x.derivative},
+                   {"normalised", x.normalised},
+                   {"status", x.status}});
+  return out;
+}
+
 /// Whether a case was computed by another build than the file's (a cached case, DESIGN §5).
 bool other_build(const ResultFile& file, const ResultCase& c) {
   return (!c.software_version.empty() && c.software_version != file.software_version) ||
@@ -61,6 +79,7 @@ json case_json(const ResultFile& file, const ResultCase& c) {
             {"crossings", crossings_json(r)},
             {"min_damping", min_damping}};
   if (r.status == CaseStatus::Failed) j["message"] = r.message;
+  if (!r.sensitivities.empty()) j["sensitivities"] = sensitivities_json(r);  // added key
   if (other_build(file, c))  // added key: present only where the case's build is not the file's
     j["computed_by"] = {{"software_version", c.software_version}, {"git_commit", c.git_commit}};
   return j;
@@ -109,6 +128,23 @@ std::string min_damping_text(const stability::CaseResult& r, const std::string& 
   return out;
 }
 
+std::string sensitivities_text(const stability::CaseResult& r, const std::string& v) {
+  if (r.sensitivities.empty()) return "";
+  std::string out = fmt::format(
+      "  sensitivities (normalised = theta/y dy/dtheta; derivative in y units per parameter unit)\n"
+      "    {:<6} {:<28} {:>16} {:<24} {:>14} {:>11}  {}\n",
+      "mode", "quantity y", "at [" + v + "]", "parameter theta", "derivative", "normalised", "status");
+  for (const auto& x : r.sensitivities) {
+    const std::string theta = x.parameter_units.empty()
+                                  ? x.parameter
+                                  : fmt::format("{} [{}]", x.parameter, x.parameter_units);
+    out += fmt::format("    {:<6} {:<28} {:>16.7g} {:<24} {:>14.6g} {:>11.4g}  {}\n", x.mode,
+                       x.quantity, x.event_velocity, theta, x.derivative + 0.0,
+                       x.normalised + 0.0, x.status);
+  }
+  return out;
+}
+
 }  // namespace
 
 nlohmann::json summary_json(const ResultFile& file) {
@@ -137,6 +173,7 @@ std::string summary_text(const ResultFile& file) {
     out += modes_text(r);
     if (r.status == CaseStatus::Ok || !r.crossings.empty()) out += crossings_text(r, v);
     out += min_damping_text(r, v);
+    out += sensitivities_text(r, v);
     for (const auto& note : r.notes) out += "  note: " + note + "\n";
   }
   return out;

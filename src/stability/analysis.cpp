@@ -7,6 +7,7 @@
 #include "ccflutter/core/error.hpp"
 #include "ccflutter/stability/crossings.hpp"
 #include "ccflutter/stability/root_locus.hpp"
+#include "ccflutter/stability/sensitivity.hpp"
 
 namespace ccflutter::stability {
 
@@ -76,12 +77,19 @@ CaseResult analyse_case(const CaseDefinition& c, std::shared_ptr<const Structura
   CaseResult r;
   r.units = c.units;
   try {
-    const AeroelasticModel model(c, std::move(structure));
+    const AeroelasticModel model(c, structure);
     const RootLocus locus(model, c.flight.velocities);
     fill_locus(locus, c.flight.speed_of_sound, r);
     r.crossings = find_crossings(locus, c.structural_damping, c.flight.speed_of_sound);
     r.min_damping = find_min_damping(locus);
     add_notes(locus, r);
+    if (!c.sensitivities.empty()) {
+      const RootQuery root = [&](int mode, double v) -> std::optional<std::complex<double>> {
+        return locus.at(mode, v).p;
+      };
+      r.sensitivities = compute_sensitivities({model, structure, r.mode_label, root, r.crossings,
+                                               r.min_damping, r.velocity, r.eigenvalue});
+    }
   } catch (const std::exception& e) {
     r = CaseResult{};
     r.units = c.units;

@@ -4,19 +4,21 @@
 
 namespace ccflutter::stability {
 
-StructuralCase build_structure(const CaseDefinition& c) {
-  StructuralCase s;
+structure::StructuralModel build_structural_model(const CaseDefinition& c) {
   switch (c.support) {
     case structure::Support::Section:
-      s.model = structure::build_section_model(c.section);
-      break;
+      return structure::build_section_model(c.section);
     case structure::Support::Aircraft:
-      s.model = structure::build_wing_model(c.wing, c.support, &c.fuselage.value());
-      break;
+      return structure::build_wing_model(c.wing, c.support, &c.fuselage.value());
     case structure::Support::Cantilever:
-      s.model = structure::build_wing_model(c.wing, c.support);
       break;
   }
+  return structure::build_wing_model(c.wing, c.support);
+}
+
+StructuralCase build_structure(const CaseDefinition& c) {
+  StructuralCase s;
+  s.model = build_structural_model(c);
   const int modes = c.support == structure::Support::Section ? 2 : c.elastic_modes;
   s.basis = structure::compute_modes(s.model, modes);
   return s;

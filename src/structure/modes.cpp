@@ -92,6 +92,18 @@ void fix_sign(Eigen::Ref<Eigen::VectorXd> v) {
 
 }  // namespace
 
+Eigen::MatrixXd rigid_mode_shapes(const StructuralModel& m) {
+  // Exact rigid modes: unit plunge, then pitch M-orthogonalised against it (plunge stays pure).
+  Eigen::VectorXd pl = m.rigid_plunge, pt = m.rigid_pitch;
+  pl /= std::sqrt(m_dot(m.mass, pl, pl));
+  pt -= m_dot(m.mass, pl, pt) * pl;
+  pt /= std::sqrt(m_dot(m.mass, pt, pt));
+  Eigen::MatrixXd shapes(pl.size(), 2);
+  shapes.col(0) = pl;
+  shapes.col(1) = pt;
+  return shapes;
+}
+
 ModalBasis compute_modes(const StructuralModel& m, int elastic_modes, EigenMethod method) {
   const int rigid = m.support == Support::Aircraft ? 2 : 0;
   const int n = m.free_dofs();
@@ -107,13 +119,7 @@ ModalBasis compute_modes(const StructuralModel& m, int elastic_modes, EigenMetho
   basis.rigid_modes = rigid;
   basis.shapes.resize(n, count);
   if (rigid) {
-    // Exact rigid modes: unit plunge, then pitch M-orthogonalised against it (plunge stays pure).
-    Eigen::VectorXd pl = m.rigid_plunge, pt = m.rigid_pitch;
-    pl /= std::sqrt(m_dot(m.mass, pl, pl));
-    pt -= m_dot(m.mass, pl, pt) * pl;
-    pt /= std::sqrt(m_dot(m.mass, pt, pt));
-    basis.shapes.col(0) = pl;
-    basis.shapes.col(1) = pt;
+    basis.shapes.leftCols(2) = rigid_mode_shapes(m);
     basis.modes.push_back({"PL", ModeKind::Rigid, 0.0, 0.0});
     basis.modes.push_back({"PT", ModeKind::Rigid, 0.0, 0.0});
   }
@@ -129,7 +135,10 @@ ModalBasis compute_modes(const StructuralModel& m, int elastic_modes, EigenMetho
     const bool is_bending = fraction >= 0.5;
     const std::string label =
         is_bending ? fmt::format("{}B", ++bending) : fmt::format("{}T", ++torsion);
-    const double w2 = std::max(0.0, pairs.values(rigid + j));
+    // The Rayleigh quotient of the (mass-normalised) vector: the dense solver's eigenvalue is
+    // accurate only to eps w_max^2 (4e-10 relative for the baseline's 1B), its vector to about
+    // 1e-11, so the quotient gives w^2 to rounding (what finite differences of modes need).
+    const double w2 = std::max(0.0, v.dot(m.stiffness * v));
     basis.modes.push_back(
         {label, is_bending ? ModeKind::Bending : ModeKind::Torsion, std::sqrt(w2), fraction});
   }

@@ -10,6 +10,7 @@
 #include <openssl/evp.h>
 
 #include "ccflutter/core/atmosphere.hpp"
+#include "ccflutter/stability/model_builder.hpp"
 
 namespace ccflutter::study {
 
@@ -116,7 +117,8 @@ std::vector<std::string> allowed_keys(const std::string& path) {
       {"tail", {"area", "arm", "lift_slope"}},
       {"aero", {"model", "pitch_rate_moment", "low_mach", "A1", "b1", "A2", "b2", "A3", "b3",
                 "A4", "b4", "A5", "b5", "kappa"}},
-      {"analysis", {"elastic_modes", "structural_damping_model", "solver", "tracking"}},
+      {"analysis", {"elastic_modes", "structural_damping_model", "solver", "tracking",
+                    "sensitivities"}},
       {"analysis.tracking", {"min_confidence", "max_halvings"}},
       {"section", {"semichord", "elastic_axis", "cg_offset", "r2", "mass_ratio",
                    "mass_per_length", "omega_h", "omega_theta", "airfoil", "structural_damping"}},
@@ -544,6 +546,7 @@ void read_analysis(MapReader& r, stability::CaseDefinition& c, Diagnostics& d) {
                                  : stability::StructuralDampingModel::Threshold;
   const std::string solver = r.choice("solver", std::string("reduced"), {"reduced", "full"});
   c.solver = solver == "full" ? stability::SolverKind::Full : stability::SolverKind::Reduced;
+  r.take("sensitivities");  // read with the whole case (read_sensitivities)
   MapReader t(r.take("tracking"), r.path() + ".tracking", "analysis.tracking", d, r.location());
   if (t.present()) {
     c.tracking.min_confidence =
@@ -605,6 +608,144 @@ void check_case(const Value& tree, const stability::CaseDefinition& c, Diagnosti
       const Value* m = find_path(tree, "analysis.elastic_modes");
       d.error(m ? m->location() : tree.location(), "analysis.elastic_modes",
               fmt::format("asks for {} modes but the mesh has only {} elastic DOFs", c.elastic_modes, dofs));
+    }
+  }
+}
+
+// ---- analysis.sensitivities (MODEL.md §7) ---------------------------------------------------
+
+/// Units of the parameters users differentiate most, as written in configs (CONFIG.md: angles in
+/// degrees, the rest in the units of `units`); "" for a key not listed.
+std::string parameter_units(const std::string& key, UnitSystem u) {
+  const bool us = u == UnitSystem::US;
+  const std::string L = us ? "ft" : "m", M = us ? "slug" : "kg", F = us ? "lbf" : "N";
+  static const char* angles[] = {"wing.sweep", "flight.alpha"};
+  for (const char* a : angles)
+    if (key == a) return "deg";
+  const std::map<std::string, std::string> units = {
+      {"wing.semispan", L}, {"wing.chord", L}, {"wing.root_offset", L}, {"flight.altitude", L},
+      {"tail.arm", L}, {"tail.area", L + "^2"}, {"wing.elastic_axis", "1"},
+      {"wing.cg_offset", "1"}, {"fuselage.mass", M}, {"fuselage.pitch_inertia", M + " " + L + "^2"},
+      {"wing.mass_per_length", M + "/" + L}, {"wing.inertia_per_length", M + " " + L + "^2/" + L},
+      {"wing.EI", F + " " + L + "^2"}, {"wing.GJ", F + " " + L + "^2"},
+      {"flight.density", M + "/" + L + "^3"}, {"flight.speed_of_sound", L + "/s"},
+      {"tail.lift_slope", "1/rad"}, {"wing.airfoil.lift_slope", "1/rad"},
+      {"wing.airfoil.moment_slope", "1/rad"}, {"wing.structural_damping", "1"},
+      {"section.structural_damping", "1"}, {"wing.blowing.cmu", "1"},
+      {"wing.blowing.cmu_mach2", "1"}, {"wing.blowing.pressure_ratio", "1"},
+      {"wing.blowing.slot_height_ratio", "1"}, {"section.omega_h", "rad/s"},
+      {"section.omega_theta", "rad/s"}, {"section.mass_ratio", "1"}, {"section.r2", "1"}};
+  const auto it = units.find(key);
+  return it == units.end() ? "" : it->second;
+}
+
+/// Relative finite-difference steps of the assembled system (MODEL.md §7): parameters that
+/// change the structure move the modes by Nelson's method from assembled K and M, whose
+/// difference loses about 1e4 eps / h to cancellation; the others enter the aerodynamics only.
+constexpr double kStructuralStep = 1e-4;
+constexpr double kAeroStep = 1e-6;
+
+/// The case with `key` set to `x` (and no sensitivities of its own).
+std::shared_ptr<const stability::CaseDefinition> case_at(const Value& tree, const std::string& key,
+                                                          double x, InputCache& cache) {
+  Value t = tree;
+  set_path(t, key, Value::number(x, find_path(tree, key)->location()));
+  if (Value* analysis = t.find("analysis")) analysis->erase("sensitivities");
+  return std::make_shared<const stability::CaseDefinition>(parse_case_config(t, cache).definition);
+}
+
+/// One parameter: a central stencil theta +- h, or a forward one (theta, theta + h, theta + 2h)
+/// where theta - h is not a valid config (a bound: wing.structural_damping: 0). Throws InputError.
+stability::SensitivityParameter sensitivity_parameter(const Value& tree, const std::string& key,
+                                                      double theta, const stability::CaseDefinition& c,
+                                                      InputCache& cache) {
+  stability::SensitivityParameter p;
+  p.key = key;
+  p.units = parameter_units(key, c.units);
+  p.value = theta;
+  const double scale = theta != 0 ? std::abs(theta) : 1.0;
+  const auto stencil = [&](double h) {
+    p.step = h;
+    p.stencil.clear();
+    std::shared_ptr<const stability::CaseDefinition> plus = case_at(tree, key, theta + h, cache);
+    try {
+      auto minus = case_at(tree, key, theta - h, cache);
+      const double up = (theta + h) - theta, down = (theta - h) - theta;  // as represented
+      p.stencil.push_back({up, 1.0 / (up - down), plus});
+      p.stencil.push_back({down, -1.0 / (up - down), minus});
+    } catch (const InputError&) {
+      auto plus2 = case_at(tree, key, theta + 2 * h, cache);
+      const double o1 = (theta + h) - theta, o2 = (theta + 2 * h) - theta;
+      const double w1 = o2 / (o1 * (o2 - o1)), w2 = -o1 / (o2 * (o2 - o1));
+      p.stencil.push_back({0.0, -(w1 + w2), nullptr});
+      p.stencil.push_back({o1, w1, plus});
+      p.stencil.push_back({o2, w2, plus2});
+    }
+  };
+  stencil(kAeroStep * scale);
+  const std::string structure = stability::structural_key(c);
+  for (const auto& pt : p.stencil)
+    if (pt.definition && stability::structural_key(*pt.definition) != structure) {
+      stencil(kStructuralStep * scale);
+      break;
+    }
+  return p;
+}
+
+void read_sensitivities(const Value& tree, stability::CaseDefinition& c, InputCache& cache,
+                        Diagnostics& d) {
+  const Value* list = find_path(tree, "analysis.sensitivities");
+  if (!list || list->is_null()) return;
+  const std::string path = "analysis.sensitivities";
+  if (!list->is_sequence()) {
+    d.error(list->location(), path, "must be a list of numeric config keys, e.g. [wing.EI, wing.GJ]");
+    return;
+  }
+  std::vector<std::string> seen;
+  for (std::size_t i = 0; i < list->items().size(); ++i) {
+    const Value& item = list->items()[i];
+    const std::string at = fmt::format("{}[{}]", path, i);
+    if (!item.is_scalar() || item.text().empty()) {
+      d.error(item.location(), at, fmt::format("must be a config key path (wing.GJ), got {}", item.kind_name()));
+      continue;
+    }
+    const std::string key = item.text();
+    if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
+      d.error(item.location(), at, fmt::format("'{}' is listed twice", key));
+      continue;
+    }
+    seen.push_back(key);
+    const bool discrete = key.rfind("analysis.", 0) == 0 || key.rfind("flight.velocity", 0) == 0 ||
+                          key == "wing.elements" || key == "units" || key == "model";
+    if (discrete) {
+      d.error(item.location(), at,
+              fmt::format("'{}' is not a continuous physical parameter: sensitivities are to "
+                          "numeric keys of the aircraft and flight (not the mesh, the airspeed "
+                          "grid or analysis options)", key));
+      continue;
+    }
+    const Value* target = find_path(tree, key);
+    const auto theta = target && target->is_scalar() && !target->quoted() ? target->as_number()
+                                                                           : std::nullopt;
+    if (!target) {
+      d.error(item.location(), at,
+              fmt::format("'{}' is not set in this case; set it explicitly to differentiate "
+                          "with respect to it", key));
+      continue;
+    }
+    if (!theta || !std::isfinite(*theta)) {
+      d.error(item.location(), at, fmt::format("'{}' is {}, not a number", key,
+                                               target->is_scalar() ? "'" + target->text() + "'"
+                                                                   : target->kind_name()));
+      continue;
+    }
+    try {
+      c.sensitivities.push_back(sensitivity_parameter(tree, key, *theta, c, cache));
+    } catch (const InputError& e) {
+      const auto& problems = e.diagnostics();
+      d.error(item.location(), at,
+              fmt::format("'{}' = {} cannot be varied by a small step: {}", key, *theta,
+                          problems.empty() ? std::string(e.what()) : problems.front().message));
     }
   }
 }
@@ -678,6 +819,7 @@ CaseConfig parse_case_config(const Value& tree, InputCache& cache) {
   }
   top.finish();
   if (d.empty()) check_case(tree, c, d);
+  if (d.empty()) read_sensitivities(tree, c, cache, d);
   d.throw_if_any();
   return out;
 }

@@ -2,7 +2,9 @@
 // Everything the physics needs to know about one case, in the units of the case. Built by the
 // study layer from a config; the physics layers never see YAML.
 
+#include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "ccflutter/aero/airfoil_table.hpp"
@@ -56,6 +58,25 @@ struct TrackingOptions {
   int max_halvings = 6;         ///< then the point is flagged
 };
 
+struct CaseDefinition;
+
+/// One parameter of `analysis.sensitivities` (MODEL.md §7): the case at the points of a
+/// finite-difference stencil in the parameter, built by the study layer from the config with the
+/// parameter changed. dX/dtheta = sum_k weight_k X(point_k) for any X of the assembled modal system.
+struct SensitivityParameter {
+  std::string key;      ///< config key path (wing.GJ)
+  std::string units;    ///< its units as written in configs ("" when not known)
+  double value = 0.0;   ///< theta [config units]
+  double step = 0.0;    ///< h [config units]
+  struct Point {
+    double offset;   ///< theta_k - theta [config units]: +-h (central) or 0, h, 2h (forward)
+    double weight;   ///< stencil weight [1/config units]
+    std::shared_ptr<const CaseDefinition> definition;  ///< null: the case itself (offset 0)
+  };
+  std::vector<Point> stencil;
+  bool central() const { return stencil.size() == 2; }
+};
+
 struct CaseDefinition {
   UnitSystem units = UnitSystem::US;
   structure::Support support = structure::Support::Cantilever;
@@ -72,6 +93,8 @@ struct CaseDefinition {
   StructuralDampingModel damping_model = StructuralDampingModel::Threshold;
   SolverKind solver = SolverKind::Reduced;
   TrackingOptions tracking;
+  /// analysis.sensitivities: derivatives of every event with respect to these (may be empty).
+  std::vector<SensitivityParameter> sensitivities;
 };
 
 }  // namespace ccflutter::stability

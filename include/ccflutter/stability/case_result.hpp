@@ -37,6 +37,22 @@ struct MinDamping {
   double required_structural_damping;
 };
 
+/// The derivative of one event quantity with respect to one parameter of
+/// `analysis.sensitivities` (MODEL.md §7; stability/sensitivity.hpp).
+struct Sensitivity {
+  std::string parameter;        ///< config key path
+  std::string parameter_units;  ///< as written in configs ("" when not known)
+  double parameter_value;       ///< theta [config units]
+  double step;                  ///< finite-difference step of the assembled system in theta
+  std::string quantity;         ///< crossing kind, least_damping, least_damping_velocity, required_structural_damping
+  std::string mode;             ///< tracked mode label
+  double event_velocity;        ///< airspeed of the event [ft/s or m/s]
+  double quantity_value;        ///< y [ft/s or m/s for speeds, 1 for damping ratios]
+  double derivative;            ///< dy/dtheta [y units per config unit]; NaN when not defined
+  double normalised;            ///< theta/y dy/dtheta [1]; NaN where theta or y is 0
+  std::string status;           ///< ok, or why the derivative is fixed or undefined (MODEL.md §7)
+};
+
 enum class CaseStatus { Ok, Failed };
 const char* to_string(CaseStatus s);
 
@@ -56,6 +72,7 @@ struct CaseResult {
   std::vector<Crossing> crossings;
   std::vector<MinDamping> min_damping;  ///< one per tracked mode
   std::vector<std::string> notes;       ///< what the run did that a reader must know
+  std::vector<Sensitivity> sensitivities;  ///< analysis.sensitivities (empty when none asked)
 };
 
 }  // namespace ccflutter::stability

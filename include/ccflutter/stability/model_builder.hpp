@@ -17,6 +17,9 @@ struct StructuralCase {
 
 StructuralCase build_structure(const CaseDefinition& c);
 
+/// The assembled structural model of a case, without its modes.
+structure::StructuralModel build_structural_model(const CaseDefinition& c);
+
 /// A key of exactly the inputs build_structure() uses: cases with equal keys share one
 /// structural model (DESIGN.md §1).
 std::string structural_key(const CaseDefinition& c);

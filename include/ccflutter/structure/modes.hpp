@@ -37,6 +37,10 @@ struct ModalBasis {
 /// generalized solve is accurate only to eps * w_max^2 in w^2, which grows as N^4 with the mesh.
 constexpr int kDenseEigenLimit = 120;
 
+/// The exact rigid-body modes of an aircraft model (free DOFs x 2): unit plunge, then unit pitch
+/// mass-orthogonalised against it, both mass-normalised (compute_modes' first two columns).
+Eigen::MatrixXd rigid_mode_shapes(const StructuralModel& model);
+
 /// The first `elastic_modes` elastic modes (and, for an aircraft, the rigid pair).
 /// Throws NumericalError if the eigensolver does not converge.
 ModalBasis compute_modes(const StructuralModel& model, int elastic_modes,

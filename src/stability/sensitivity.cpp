@@ -1,0 +1,845 @@
+#include "ccflutter/stability/sensitivity.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+#include <Eigen/SparseLU>
+#include <fmt/format.h>
+
+#include "ccflutter/aero/blowing.hpp"
+#include "ccflutter/aero/section_model.hpp"
+#include "ccflutter/core/error.hpp"
+#include "ccflutter/stability/tracking.hpp"
+#include "ccflutter/structure/modes.hpp"
+
+namespace ccflutter::stability {
+
+using Cplx = std::complex<double>;
+using Eigen::MatrixXcd;
+using Eigen::MatrixXd;
+using Eigen::VectorXcd;
+using Eigen::VectorXd;
+
+// ------------------------------------------------------------------ the rational form
+
+Transfer::Transfer(const ModalSystem& s)
+    : M_(s.M), C_(s.C), K_(s.K), F_(s.F), G1_(s.G1), G2_(s.G2), A_(s.A) {
+  diagonal_ = s.A.isDiagonal(0.0);
+  if (diagonal_) poles_ = s.A.diagonal();
+}
+
+void Transfer::evaluate(Cplx p, MatrixXcd& T, MatrixXcd& dT) const {
+  const int n = modes(), m = static_cast<int>(F_.cols());
+  T = (p * p) * M_.cast<Cplx>() + p * C_.cast<Cplx>() + K_.cast<Cplx>();
+  dT = (2.0 * p) * M_.cast<Cplx>() + C_.cast<Cplx>();
+  if (m == 0) return;
+  // Aerodynamic states x = (pI - A)^-1 (G1 + p G2) z; force F x.
+  const MatrixXcd G = G1_.cast<Cplx>() + p * G2_.cast<Cplx>();
+  MatrixXcd X(m, n), dX(m, n);
+  if (diagonal_) {
+    for (int k = 0; k < m; ++k) {
+      const Cplx c = 1.0 / (p - poles_(k));
+      X.row(k) = c * G.row(k);
+      // d/dp [c (G1 + p G2)] = -c^2 (G1 + p G2) + c G2
+      dX.row(k) = -c * X.row(k) + c * G2_.row(k).cast<Cplx>();
+    }
+  } else {
+    const Eigen::PartialPivLU<MatrixXcd> lu(p * MatrixXcd::Identity(m, m) - A_.cast<Cplx>());
+    X = lu.solve(G);
+    dX = lu.solve(G2_.cast<Cplx>() - X);
+  }
+  T.noalias() -= F_.cast<Cplx>() * X;
+  dT.noalias() -= F_.cast<Cplx>() * dX;
+}
+
+MatrixXcd Transfer::at(Cplx p) const {
+  MatrixXcd T, dT;
+  evaluate(p, T, dT);
+  return T;
+}
+
+MatrixXd Transfer::zero_root_matrix(double velocity, const std::optional<NeutralSubspace>& neutral) const {
+  // At p = 0 (every pole negative): T(0) = K + F A^-1 G1, T'(0) = C + F A^-2 G1 + F A^-1 G2.
+  MatrixXd T0 = K_, dT0 = C_;
+  const int m = static_cast<int>(F_.cols());
+  MatrixXd AinvG1, AinvG2, Ainv2G1, Ainv2G2;
+  if (m > 0) {
+    const Eigen::PartialPivLU<MatrixXd> lu(A_);
+    AinvG1 = lu.solve(G1_);
+    AinvG2 = lu.solve(G2_);
+    Ainv2G1 = lu.solve(AinvG1);
+    Ainv2G2 = lu.solve(AinvG2);
+    T0 += F_ * AinvG1;
+    dT0 += F_ * Ainv2G1 + F_ * AinvG2;
+  }
+  if (!neutral) return T0;
+  // Altitude: T(p) U = p a(p), a(0) = (C + F A^-1 G2) U; climb: column T'(0) P + V a'(0),
+  // a'(0) = (M + F A^-2 G2) U (roots.cpp, zero_crossing_sign). Rigid coordinates are 0 and 1.
+  MatrixXd a0 = C_, da0 = M_;
+  if (m > 0) {
+    a0 += F_ * AinvG2;
+    da0 += F_ * Ainv2G2;
+  }
+  T0.col(0) = a0 * neutral->plunge;
+  T0.col(1) = dT0 * neutral->pitch + velocity * (da0 * neutral->plunge);
+  return T0;
+}
+
+// ------------------------------------------------------------------ roots and their derivatives
+
+RootPoint solve_root(const Transfer& t, Cplx guess) {
+  RootPoint r;
+  r.p = guess;
+  MatrixXcd T, dT;
+  const int n = t.modes();
+  double last = std::numeric_limits<double>::infinity();
+  bool multiple = false;
+  for (int it = 0; it < 40; ++it) {
+    t.evaluate(r.p, T, dT);
+    const Eigen::PartialPivLU<MatrixXcd> lu(T);
+    const Cplx trace = lu.solve(dT).trace();  // d/dp log det T
+    if (!std::isfinite(std::abs(trace))) {       // T exactly singular: at the root
+      r.converged = true;
+      break;
+    }
+    const Cplx step = 1.0 / trace;
+    r.p -= step;
+    if (!std::isfinite(std::abs(r.p))) return r;
+    const double size = std::abs(step);
+    if (size <= 1e-15 * std::abs(r.p)) {
+      r.converged = true;
+      break;
+    }
+    // Newton on det T converges only linearly to a root of multiplicity m (steps shrinking by
+    // (m - 1)/m): a repeated root, recognised as such once the steps are small.
+    multiple = it > 8 && size > 0.3 * last && size < 0.9 * last;
+    last = size;
+    if (multiple && size <= 1e-9 * std::abs(r.p)) break;
+  }
+  if (multiple && !r.converged) {
+    r.converged = true;
+    t.evaluate(r.p, T, dT);
+    const Eigen::JacobiSVD<MatrixXcd> svd(T, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    r.z = svd.matrixV().col(n - 1);
+    r.y = svd.matrixU().col(n - 1);
+    r.ytz = r.y.dot(dT * r.z);
+    r.separation = 0.0;
+    return r;
+  }
+  if (!r.converged) return r;
+  t.evaluate(r.p, T, dT);
+  const Eigen::JacobiSVD<MatrixXcd> svd(T, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  r.z = svd.matrixV().col(n - 1);
+  r.y = svd.matrixU().col(n - 1);
+  r.ytz = r.y.dot(dT * r.z);  // dot() conjugates its first argument: y^H T_p z
+  const double scale = std::max(dT.norm(), std::numeric_limits<double>::min());
+  r.separation = std::abs(r.ytz) / scale;
+  // A second (near-)null direction: a semisimple repeated root.
+  const auto& sigma = svd.singularValues();
+  if (n >= 2 && sigma(n - 2) <= 1e-10 * sigma(0)) r.separation = 0.0;
+  return r;
+}
+
+Cplx root_derivative(const RootPoint& r, const MatrixXcd& D) { return -r.y.dot(D * r.z) / r.ytz; }
+
+double damping_derivative(Cplx p, Cplx dp) {
+  const double a = std::abs(p);
+  if (a == 0) return std::nan("");
+  return -dp.real() / a + p.real() * (std::conj(p) * dp).real() / (a * a * a);
+}
+
+// ------------------------------------------------------------------ smooth pieces of the aero data
+
+// File-local names live in a named namespace: the unity build joins this file with others.
+namespace sensitivity_detail {
+
+long cell(const std::vector<double>& grid, double x) {
+  return static_cast<long>(std::upper_bound(grid.begin(), grid.end(), x) - grid.begin());
+}
+
+/// Every airfoil-table lookup of the case at airspeed v: its coordinate (the normal Mach number,
+/// then C_mu of each strip) and the grid it is interpolated on; and whether the compressible
+/// model hands over to the incompressible one there.
+struct Lookups {
+  bool low_mach = false;
+  std::vector<double> values;
+  std::vector<const std::vector<double>*> grids;
+};
+
+Lookups lookups(const CaseDefinition& c, double v) {
+  Lookups l;
+  const bool section = c.support == structure::Support::Section;
+  const double sweep = section ? 0.0 : c.wing.sweep;
+  const double mach = v * std::cos(sweep) / c.flight.speed_of_sound;
+  l.low_mach = c.aero.model == aero::AeroModel::Leishman && mach < aero::kLeishmanMinMach;
+  if (!c.airfoil.table) return l;
+  const auto& t = *c.airfoil.table;
+  l.values.push_back(mach);
+  l.grids.push_back(&t.mach);
+  if (section) return l;
+  const auto& f = c.blowing.spanwise_factor;
+  const bool uniform = std::all_of(f.begin(), f.end(), [&](double x) { return x == f.front(); });
+  const int strips = uniform ? 1 : c.wing.elements;
+  for (int e = 0; e < strips; ++e) {
+    l.values.push_back(aero::blowing_cmu(c.blowing, mach, e, c.wing.elements));
+    l.grids.push_back(&t.cmu);
+  }
+  return l;
+}
+
+/// The grid cells of every lookup at airspeed v, and the model in use.
+std::vector<long> piece_signature(const CaseDefinition& c, double v) {
+  const Lookups l = lookups(c, v);
+  std::vector<long> s{l.low_mach};
+  for (std::size_t i = 0; i < l.values.size(); ++i) s.push_back(cell(*l.grids[i], l.values[i]));
+  return s;
+}
+
+/// One grid line of the airfoil data: lookup `index` at grid value `value`.
+struct GridLine {
+  int index = -1;
+  double value = 0.0;
+};
+
+/// The single grid line crossed between airspeeds a and b (index -1 when none, several, or the
+/// change of aerodynamic model).
+GridLine grid_line_between(const CaseDefinition& c, double a, double b) {
+  const Lookups la = lookups(c, a), lb = lookups(c, b);
+  GridLine line;
+  if (la.low_mach != lb.low_mach) return line;
+  for (std::size_t i = 0; i < la.values.size(); ++i) {
+    const long ca = cell(*la.grids[i], la.values[i]), cb = cell(*lb.grids[i], lb.values[i]);
+    if (ca == cb) continue;
+    if (line.index >= 0 || std::abs(ca - cb) != 1) return GridLine{};
+    line.index = static_cast<int>(i);
+    line.value = (*la.grids[i])[static_cast<std::size_t>(std::min(ca, cb))];
+  }
+  return line;
+}
+
+/// The airspeed in [a, b] where lookup `line` of `c` meets its grid value (bisection to
+/// rounding: lookups are monotone in airspeed); NaN when [a, b] does not bracket it.
+double on_grid_line(const CaseDefinition& c, const GridLine& line, double a, double b) {
+  const auto f = [&](double v) { return lookups(c, v).values[static_cast<std::size_t>(line.index)] - line.value; };
+  double fa = f(a);
+  if ((fa < 0) == (f(b) < 0)) return std::nan("");
+  for (int it = 0; it < 200 && b - a > 1e-15 * std::abs(b); ++it) {
+    const double m = 0.5 * (a + b), fm = f(m);
+    if ((fm < 0) == (fa < 0)) {
+      a = m;
+      fa = fm;
+    } else {
+      b = m;
+    }
+  }
+  return 0.5 * (a + b);
+}
+
+}  // namespace sensitivity_detail
+
+using sensitivity_detail::piece_signature;
+
+std::vector<long> aero_piece(const CaseDefinition& c, double v) { return piece_signature(c, v); }
+
+bool same_aero_piece(const CaseDefinition& c, double v1, double v2) {
+  return piece_signature(c, v1) == piece_signature(c, v2);
+}
+
+double smooth_half_width(const CaseDefinition& c, double v, double wanted) {
+  const auto here = piece_signature(c, v);
+  for (double d = wanted; d >= 1e-9 * v; d *= 0.5)
+    if (piece_signature(c, v - d) == here && piece_signature(c, v + d) == here) return d;
+  return 0.0;
+}
+
+// ------------------------------------------------------------------ modes moved with the parameter
+
+std::vector<std::shared_ptr<const StructuralCase>> stencil_structures(
+    const CaseDefinition& definition, const std::shared_ptr<const StructuralCase>& base,
+    const SensitivityParameter& parameter) {
+  const auto& stencil = parameter.stencil;
+  std::vector<std::shared_ptr<const StructuralCase>> out(stencil.size());
+  const std::string key = structural_key(definition);
+  std::vector<bool> moved(stencil.size(), false);
+  for (std::size_t k = 0; k < stencil.size(); ++k)
+    moved[k] = stencil[k].definition && structural_key(*stencil[k].definition) != key;
+  if (std::none_of(moved.begin(), moved.end(), [](bool b) { return b; })) return out;
+
+  std::vector<structure::StructuralModel> models;
+  for (std::size_t k = 0; k < stencil.size(); ++k)
+    models.push_back(moved[k] ? build_structural_model(*stencil[k].definition) : base->model);
+  const int dofs = base->model.free_dofs();
+  for (const auto& m : models)
+    if (m.free_dofs() != dofs || m.full_dofs != base->model.full_dofs)
+      throw Error(fmt::format("{} changes the number of structural DOFs", parameter.key));
+
+  // dK/dtheta, dM/dtheta over the stencil (the assembled matrices, no eigen solve).
+  Eigen::SparseMatrix<double> dK(dofs, dofs), dM(dofs, dofs);
+  for (std::size_t k = 0; k < stencil.size(); ++k) {
+    dK += stencil[k].weight * models[k].stiffness;
+    dM += stencil[k].weight * models[k].mass;
+  }
+  // Nelson: for each elastic mode (K - l M) phi = 0, phi^T M phi = 1,
+  //   [K - l M, -M phi; -phi^T M, 0] [phi'; l'] = [-(K' - l M') phi; phi^T M' phi / 2].
+  const auto& basis = base->basis;
+  const auto& K = base->model.stiffness;
+  const auto& M = base->model.mass;
+  const int n = static_cast<int>(basis.shapes.cols()), rigid = basis.rigid_modes;
+  MatrixXd dshapes = MatrixXd::Zero(dofs, n);
+  VectorXd dlambda = VectorXd::Zero(n);
+  Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
+  for (int i = rigid; i < n; ++i) {
+    const VectorXd phi = basis.shapes.col(i);
+    const double lambda = phi.dot(K * phi);
+    const VectorXd m_phi = M * phi;
+    std::vector<Eigen::Triplet<double>> entries;
+    const Eigen::SparseMatrix<double> shifted = K - lambda * M;
+    for (int col = 0; col < shifted.outerSize(); ++col)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(shifted, col); it; ++it)
+        entries.emplace_back(static_cast<int>(it.row()), static_cast<int>(it.col()), it.value());
+    for (int j = 0; j < dofs; ++j)
+      if (m_phi(j) != 0.0) {
+        entries.emplace_back(j, dofs, -m_phi(j));
+        entries.emplace_back(dofs, j, -m_phi(j));
+      }
+    Eigen::SparseMatrix<double> bordered(dofs + 1, dofs + 1);
+    bordered.setFromTriplets(entries.begin(), entries.end());
+    if (i == rigid) lu.analyzePattern(bordered);
+    lu.factorize(bordered);
+    if (lu.info() != Eigen::Success)
+      throw NumericalError(fmt::format("mode {} is repeated: no derivative of the modes in {}",
+                                       basis.modes[i].label, parameter.key));
+    VectorXd rhs(dofs + 1);
+    rhs.head(dofs) = -(dK * phi - lambda * (dM * phi));
+    rhs(dofs) = 0.5 * phi.dot(dM * phi);
+    const VectorXd solution = lu.solve(rhs);
+    dshapes.col(i) = solution.head(dofs);
+    dlambda(i) = solution(dofs);
+  }
+
+  for (std::size_t k = 0; k < stencil.size(); ++k) {
+    if (!moved[k]) continue;
+    const double s = stencil[k].offset;
+    auto c = std::make_shared<StructuralCase>();
+    c->model = std::move(models[k]);
+    c->basis = basis;
+    c->basis.shapes = basis.shapes + s * dshapes;
+    if (rigid > 0) c->basis.shapes.leftCols(rigid) = structure::rigid_mode_shapes(c->model);
+    for (int i = rigid; i < n; ++i) {
+      const double w = basis.modes[i].frequency;
+      c->basis.modes[i].frequency = std::sqrt(std::max(0.0, w * w + s * dlambda(i)));
+    }
+    c->basis.shapes_full = c->model.to_full * c->basis.shapes;
+    out[k] = std::move(c);
+  }
+  return out;
+}
+
+// ------------------------------------------------------------------ the events
+
+namespace sensitivity_detail {
+
+// Row statuses (MODEL.md §7).
+constexpr const char* kOk = "ok";
+constexpr const char* kSweepEnd = "sweep_end";          // fixed at an end of the sweep: 0
+constexpr const char* kRealRoot = "real_root";          // zeta = +-1 on a real root: 0
+constexpr const char* kRepeated = "repeated_root";      // coalescing roots: undefined
+constexpr const char* kTangency = "tangency";           // the event touches, not crosses
+constexpr const char* kGridLine = "table_grid_line";    // on an edge of the airfoil data
+constexpr const char* kNotLocated = "not_located";      // the event could not be refined
+constexpr const char* kFailed = "failed";               // the system could not be evaluated
+
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+/// Relative airspeed steps: T_V at fixed p (assembly, exact to rounding), and the stencil of
+/// the second derivatives at a minimum (roots, exact to rounding).
+constexpr double kTransferStep = 1e-4;
+static const double kMinimumStep = std::getenv("SENS_MINSTEP") ? std::atof(std::getenv("SENS_MINSTEP")) : 1e-4;
+
+/// Newton in V has converged: the step is at rounding level, or below 1e-8 v and no longer
+/// shrinking (the noise floor of the derivatives; the event is then known to 1e-8 relative, which
+/// moves no derivative beyond rounding).
+bool converged(double dv, double v, double last) {
+  const double a = std::abs(dv);
+  return a <= 1e-13 * v || (a <= 1e-8 * v && std::isfinite(last) && a >= 0.5 * last);
+}
+
+/// One parameter: the models at its stencil points (null: the case's own model).
+struct Stencil {
+  const SensitivityParameter* parameter;
+  std::vector<std::unique_ptr<AeroelasticModel>> own;
+  std::vector<const AeroelasticModel*> models;
+  std::vector<std::optional<NeutralSubspace>> neutral;
+  double zeta_s_slope = 0.0;  ///< d zeta_s / d theta
+  std::string error;          ///< why the stencil could not be built
+};
+
+/// A root at one airspeed with its airspeed derivative.
+struct Local {
+  RootPoint root;
+  double v = 0.0;
+  double zeta = 0.0;
+  Cplx dpdv;
+  double zeta_v = 0.0;
+  bool on_edge = false;
+};
+
+class Engine {
+ public:
+  explicit Engine(const SensitivityInputs& in)
+      : in_(in), def_(in.model.definition()), neutral_(neutral_subspace(in.model)) {
+    for (const auto& p : def_.sensitivities) stencils_.push_back(make_stencil(p));
+  }
+
+  std::vector<Sensitivity> run() {
+    for (const auto& c : in_.crossings) crossing(c);
+    for (const auto& m : in_.min_damping) minimum(m);
+    return std::move(rows_);
+  }
+
+ private:
+  Stencil make_stencil(const SensitivityParameter& p) const {
+    Stencil s;
+    s.parameter = &p;
+    try {
+      const auto structures = stencil_structures(def_, in_.structure, p);
+      for (std::size_t k = 0; k < p.stencil.size(); ++k) {
+        const auto& pt = p.stencil[k];
+        const CaseDefinition& d = pt.definition ? *pt.definition : def_;
+        s.zeta_s_slope += pt.weight * d.structural_damping;
+        if (!pt.definition) {
+          s.own.push_back(nullptr);
+          s.models.push_back(&in_.model);
+          s.neutral.push_back(neutral_);
+          continue;
+        }
+        s.own.push_back(std::make_unique<AeroelasticModel>(
+            d, structures[k] ? structures[k] : in_.structure));
+        s.models.push_back(s.own.back().get());
+        s.neutral.push_back(neutral_subspace(*s.models.back()));
+      }
+    } catch (const std::exception& e) {
+      s.error = describe(e);
+    }
+    return s;
+  }
+
+  const CaseDefinition& definition(const Stencil& s, std::size_t k) const {
+    return s.models[k]->definition();
+  }
+
+  /// Every stencil point's aerodynamics in the same piece at v as the case's: a difference
+  /// across a table grid line is no derivative.
+  bool in_piece(const Stencil& s, double v) const {
+    const auto here = piece_signature(def_, v);
+    for (std::size_t k = 0; k < s.models.size(); ++k)
+      if (piece_signature(definition(s, k), v) != here) return false;
+    return true;
+  }
+
+  Transfer transfer(const AeroelasticModel& m, double v) const { return Transfer(m.modal_system(v)); }
+
+  /// dT/dtheta at (p, v).
+  MatrixXcd dT(const Stencil& s, double v, Cplx p) const {
+    MatrixXcd D = MatrixXcd::Zero(def_modes(), def_modes());
+    for (std::size_t k = 0; k < s.models.size(); ++k)
+      D += s.parameter->stencil[k].weight * transfer(*s.models[k], v).at(p);
+    return D;
+  }
+  int def_modes() const { return in_.model.modes(); }
+
+  /// zeta_theta of a root at v.
+  double zeta_theta(const Stencil& s, const RootPoint& r, double v) const {
+    return damping_derivative(r.p, root_derivative(r, dT(s, v, r.p)));
+  }
+
+  Local local(Cplx guess, double v) const {
+    Local L;
+    L.v = v;
+    L.root = solve_root(transfer(in_.model, v), guess);
+    if (!L.root.converged) return L;
+    L.zeta = damping_ratio(L.root.p);
+    const double d = smooth_half_width(def_, v, kTransferStep * v);
+    L.on_edge = d == 0.0;
+    if (L.on_edge) return L;
+    const MatrixXcd TV =
+        (transfer(in_.model, v + d).at(L.root.p) - transfer(in_.model, v - d).at(L.root.p)) / (2 * d);
+    L.dpdv = root_derivative(L.root, TV);
+    L.zeta_v = damping_derivative(L.root.p, L.dpdv);
+    return L;
+  }
+
+  int mode_index(const std::string& label) const {
+    const auto it = std::find(in_.labels.begin(), in_.labels.end(), label);
+    return it == in_.labels.end() ? -1 : static_cast<int>(it - in_.labels.begin());
+  }
+
+  void add(const Stencil& s, const std::string& quantity, const std::string& mode, double v,
+           double y, double derivative, std::string status) {
+    const auto& p = *s.parameter;
+    if (!s.error.empty()) {
+      derivative = kNan;
+      status = kFailed;
+    }
+    Sensitivity r;
+    r.parameter = p.key;
+    r.parameter_units = p.units;
+    r.parameter_value = p.value;
+    r.step = p.step;
+    r.quantity = quantity;
+    r.mode = mode;
+    r.event_velocity = v;
+    r.quantity_value = y;
+    r.derivative = derivative;
+    r.normalised = (p.value != 0 && y != 0 && std::isfinite(derivative)) ? p.value / y * derivative : kNan;
+    r.status = std::move(status);
+    rows_.push_back(std::move(r));
+  }
+
+  /// The same status and value for every parameter.
+  void add_all(const std::string& quantity, const std::string& mode, double v, double y,
+               double derivative, const std::string& status) {
+    for (const auto& s : stencils_) add(s, quantity, mode, v, y, derivative, status);
+  }
+
+  // ---- crossings
+
+  void crossing(const Crossing& c) {
+    const std::string quantity = to_string(c.kind);
+    if (c.at_sweep_start) return add_all(quantity, c.mode, c.velocity, c.velocity, 0.0, kSweepEnd);
+    try {
+      if (c.kind == CrossingKind::FlutterOnset || c.kind == CrossingKind::FlutterRecovery)
+        flutter(c, quantity);
+      else
+        divergence(c, quantity);
+    } catch (const std::exception&) {
+      add_all(quantity, c.mode, c.velocity, c.velocity, kNan, kFailed);
+    }
+  }
+
+  /// Refines the crossing of zeta = -zeta_s by Newton in V on the tracked root.
+  void flutter(const Crossing& c, const std::string& quantity) {
+    const int j = mode_index(c.mode);
+    const auto guess = j >= 0 ? in_.root(j, c.velocity) : std::nullopt;
+    if (!guess) return add_all(quantity, c.mode, c.velocity, c.velocity, kNan, kNotLocated);
+    const double zeta_s = def_.structural_damping;
+    Local L;
+    Cplx p = *guess;
+    double v = c.velocity, last = kNan;
+    std::string status = kNotLocated;
+    for (int it = 0; it < 12; ++it) {
+      L = local(p, v);
+      if (!L.root.converged) break;
+      if (L.root.separation < kRepeatedRootSeparation) {
+        status = kRepeated;
+        break;
+      }
+      if (L.on_edge) {
+        status = kGridLine;
+        break;
+      }
+      if (!(std::abs(L.zeta_v) * v > 1e-8)) {
+        status = kTangency;
+        break;
+      }
+      const double dv = -(L.zeta + zeta_s) / L.zeta_v;
+      if (std::abs(v + dv - c.velocity) > 1e-3 * c.velocity) break;
+      if (converged(dv, v, last)) {
+        status = kOk;
+        break;
+      }
+      last = std::abs(dv);
+      p = L.root.p + L.dpdv * dv;
+      v += dv;
+    }
+    if (status != kOk) return add_all(quantity, c.mode, c.velocity, c.velocity, kNan, status);
+    for (const auto& s : stencils_) {
+      if (!s.error.empty() || !in_piece(s, L.v)) {
+        add(s, quantity, c.mode, L.v, L.v, kNan, kGridLine);
+        continue;
+      }
+      const double zt = zeta_theta(s, L.root, L.v);
+      add(s, quantity, c.mode, L.v, L.v, -(zt + s.zeta_s_slope) / L.zeta_v, kOk);
+    }
+  }
+
+  /// Refines the zero of the zero-root matrix's least singular value by Newton in V.
+  void divergence(const Crossing& c, const std::string& quantity) {
+    double v = c.velocity, last = kNan;
+    std::string status = kNotLocated;
+    VectorXd left, right;
+    double xv = 0.0;
+    for (int it = 0; it < 12; ++it) {
+      const MatrixXd X = transfer(in_.model, v).zero_root_matrix(v, neutral_);
+      const Eigen::JacobiSVD<MatrixXd> svd(X, Eigen::ComputeFullU | Eigen::ComputeFullV);
+      const int n = static_cast<int>(X.rows());
+      left = svd.matrixU().col(n - 1);
+      right = svd.matrixV().col(n - 1);
+      if (n >= 2 && svd.singularValues()(n - 2) <= 1e-10 * svd.singularValues()(0)) {
+        status = kRepeated;
+        break;
+      }
+      const double d = smooth_half_width(def_, v, kTransferStep * v);
+      if (d == 0.0) {
+        status = kGridLine;
+        break;
+      }
+      const MatrixXd XV = (transfer(in_.model, v + d).zero_root_matrix(v + d, neutral_) -
+                           transfer(in_.model, v - d).zero_root_matrix(v - d, neutral_)) / (2 * d);
+      const double f = left.dot(X * right);
+      xv = left.dot(XV * right);
+      if (!(std::abs(xv) * v > 1e-12 * svd.singularValues()(0))) {
+        status = kTangency;
+        break;
+      }
+      const double dv = -f / xv;
+      if (std::abs(v + dv - c.velocity) > 1e-3 * c.velocity) break;
+      if (converged(dv, v, last)) {
+        status = kOk;
+        break;
+      }
+      last = std::abs(dv);
+      v += dv;
+    }
+    if (status != kOk) return add_all(quantity, c.mode, c.velocity, c.velocity, kNan, status);
+    for (const auto& s : stencils_) {
+      if (!s.error.empty() || !in_piece(s, v)) {
+        add(s, quantity, c.mode, v, v, kNan, kGridLine);
+        continue;
+      }
+      MatrixXd Xt = MatrixXd::Zero(left.size(), left.size());
+      for (std::size_t k = 0; k < s.models.size(); ++k)
+        Xt += s.parameter->stencil[k].weight *
+              transfer(*s.models[k], v).zero_root_matrix(v, s.neutral[k]);
+      add(s, quantity, c.mode, v, v, -left.dot(Xt * right) / xv, kOk);
+    }
+  }
+
+  // ---- least damping
+
+  struct Minimum {
+    std::string status = kOk;
+    double v = kNan, zeta = kNan;
+    bool boundary = false;
+    std::vector<double> value, location;  ///< per stencil
+    std::vector<std::string> statuses;    ///< per stencil
+  };
+  static Minimum with_status(const char* status) {
+    Minimum m;
+    m.status = status;
+    return m;
+  }
+
+  /// The derivatives of an oscillatory minimum of mode j near v0: at an end of the sweep, inside
+  /// a smooth piece of the aerodynamic data (refined by Newton on zeta_V = 0, zeta_VV from second
+  /// differences) or at a corner of the damping curve on a table grid line.
+  Minimum oscillatory_minimum(int j, double v0) const {
+    const auto guess = in_.root(j, v0);
+    if (!guess) return with_status(kNotLocated);
+    if (v0 == in_.velocity.front() || v0 == in_.velocity.back()) return boundary_minimum(*guess, v0);
+    // At a grid line already (the analysis refined a corner): the corner between its sides.
+    const double side = 1e-7 * v0;
+    if (smooth_half_width(def_, v0, kMinimumStep * v0) < 1e-8 * v0)
+      return corner_minimum(*guess, v0 - side, v0 + side);
+    Cplx p = *guess;
+    double v = v0, d = 0.0, zeta_vv = 0.0, last = kNan;
+    Local L;
+    RootPoint plus, minus;
+    Minimum m = with_status(kNotLocated);
+    for (int it = 0; it < 16; ++it) {
+      d = smooth_half_width(def_, v, kMinimumStep * v);
+      if (d < 1e-8 * v) return corner_minimum(p, v - side, v + side);
+      L = local(p, v);
+      if (!L.root.converged || L.on_edge) break;
+      plus = solve_root(transfer(in_.model, v + d), L.root.p + L.dpdv * d);
+      minus = solve_root(transfer(in_.model, v - d), L.root.p - L.dpdv * d);
+      if (!plus.converged || !minus.converged) break;
+      if (std::min({L.root.separation, plus.separation, minus.separation}) < kRepeatedRootSeparation)
+        return with_status(kRepeated);
+      zeta_vv = (damping_ratio(plus.p) - 2 * L.zeta + damping_ratio(minus.p)) / (d * d);
+      // Concave here, or this piece's minimum beyond its edge: the least damping of the piece is
+      // at its edge downhill, a corner of the damping curve on a table grid line.
+      const double dv = zeta_vv > 0 ? -L.zeta_v / zeta_vv : (L.zeta_v > 0 ? -d : d);
+      if (zeta_vv > 0 && converged(dv, v, last)) {
+        m.status = kOk;
+        break;
+      }
+      last = std::abs(dv);
+      if (!(zeta_vv > 0) || !same_aero_piece(def_, v, v + dv)) {
+        double in = v, out = v + dv;
+        while (same_aero_piece(def_, v, out)) {
+          if (std::abs(out - v) > 1e-2 * v) return with_status(kNotLocated);
+          in = out;
+          out = v + 2 * (out - v);
+        }
+        for (int k = 0; k < 200 && std::abs(out - in) > 1e-13 * v; ++k) {
+          const double mid = 0.5 * (in + out);
+          (same_aero_piece(def_, v, mid) ? in : out) = mid;
+        }
+        return corner_minimum(L.root.p, std::min(in, out), std::max(in, out));
+      }
+      if (std::abs(v + dv - v0) > 1e-2 * v0) break;
+      p = L.root.p + L.dpdv * dv;
+      v += dv;
+    }
+    if (m.status != kOk) return m;
+    m.v = v;
+    m.zeta = L.zeta;
+    for (const auto& s : stencils_) {
+      const bool ok = s.error.empty() && in_piece(s, v) && in_piece(s, v - d) && in_piece(s, v + d);
+      m.statuses.push_back(ok ? kOk : kGridLine);
+      if (!ok) {
+        m.value.push_back(kNan);
+        m.location.push_back(kNan);
+        continue;
+      }
+      m.value.push_back(zeta_theta(s, L.root, v));
+      const double zeta_vt = (zeta_theta(s, plus, v + d) - zeta_theta(s, minus, v - d)) / (2 * d);
+      m.location.push_back(-zeta_vt / zeta_vv);
+    }
+    return m;
+  }
+
+  /// A minimum at the first or last airspeed: its location stays there.
+  Minimum boundary_minimum(Cplx guess, double v0) const {
+    Minimum m;
+    m.boundary = true;
+    const RootPoint r = solve_root(transfer(in_.model, v0), guess);
+    if (!r.converged) return with_status(kNotLocated);
+    if (r.separation < kRepeatedRootSeparation) return with_status(kRepeated);
+    m.v = v0;
+    m.zeta = damping_ratio(r.p);
+    for (const auto& s : stencils_) {
+      const bool ok = s.error.empty() && in_piece(s, v0);
+      m.value.push_back(ok ? zeta_theta(s, r, v0) : kNan);
+      m.location.push_back(0.0);
+      m.statuses.push_back(ok ? kOk : kGridLine);
+    }
+    return m;
+  }
+
+  /// A minimum at the grid line between airspeeds a < b (a corner: the damping decreases up to
+  /// it and increases after). The aerodynamic data are continuous across the line, so the
+  /// system is smooth along it: the minimum moves with the line, V_k(theta), and
+  ///   dzeta*/dtheta = d zeta(p) for dp = -(y^H D z)/(y^H T_p z), D = sum_k w_k T_k(p; V_k(theta_k)),
+  ///   dV*/dtheta = sum_k w_k V_k(theta_k),
+  /// the stencil of the system taken along the line (each point at its own line crossing).
+  Minimum corner_minimum(Cplx guess, double a, double b) const {
+    const GridLine line = grid_line_between(def_, a, b);
+    if (line.index < 0) return with_status(kGridLine);
+    const double vk = on_grid_line(def_, line, a, b);
+    if (!std::isfinite(vk)) return with_status(kGridLine);
+    const RootPoint r = solve_root(transfer(in_.model, vk), guess);
+    if (!r.converged) return with_status(kNotLocated);
+    if (r.separation < kRepeatedRootSeparation) return with_status(kRepeated);
+    // One-sided slopes: a corner minimum has zeta falling before the line and rising after.
+    const double e = 1e-6 * vk;
+    const auto zeta_at = [&](double v) { return damping_ratio(solve_root(transfer(in_.model, v), r.p).p); };
+    const double before = zeta_at(vk - e) - zeta_at(vk - 2 * e), after = zeta_at(vk + 2 * e) - zeta_at(vk + e);
+    if (!(before < 0 && after > 0) || !same_aero_piece(def_, vk - 2 * e, vk - e) ||
+        !same_aero_piece(def_, vk + e, vk + 2 * e))
+      return with_status(kNotLocated);
+    Minimum m;
+    m.v = vk;
+    m.zeta = damping_ratio(r.p);
+    const int n = def_modes();
+    for (const auto& s : stencils_) {
+      MatrixXcd D = MatrixXcd::Zero(n, n);
+      double location = 0.0;
+      bool ok = s.error.empty();
+      for (std::size_t k = 0; ok && k < s.models.size(); ++k) {
+        const double w = s.parameter->stencil[k].weight;
+        const double vk_k = s.parameter->stencil[k].definition
+                                ? on_grid_line(definition(s, k), line, vk * (1 - 1e-3), vk * (1 + 1e-3))
+                                : vk;
+        ok = std::isfinite(vk_k);
+        if (!ok) break;
+        location += w * vk_k;
+        D += w * transfer(*s.models[k], vk_k).at(r.p);
+      }
+      m.statuses.push_back(ok ? kOk : kGridLine);
+      m.value.push_back(ok ? damping_derivative(r.p, root_derivative(r, D)) : kNan);
+      m.location.push_back(ok ? location : kNan);
+    }
+    return m;
+  }
+
+  /// The grid point of mode j's least oscillatory damping (for required damping when the least
+  /// damping overall is a real root); -1 when the mode is never oscillatory.
+  int least_oscillatory_point(int j) const {
+    int best = -1;
+    for (int k = 0; k < static_cast<int>(in_.velocity.size()); ++k) {
+      const Cplx p = in_.eigenvalue(k, j);
+      if (std::abs(p.imag()) <= 1e-9 * std::abs(p)) continue;
+      if (best < 0 || damping_ratio(p) < damping_ratio(in_.eigenvalue(best, j))) best = k;
+    }
+    return best;
+  }
+
+  /// Rows of one quantity of a refined minimum for every parameter: `values` per stencil.
+  void add_minimum(const char* quantity, const std::string& mode, const Minimum& m, double v,
+                   double y, const std::vector<double>& values, double sign, bool location) {
+    for (std::size_t i = 0; i < stencils_.size(); ++i) {
+      if (m.status != kOk) {
+        add(stencils_[i], quantity, mode, v, y, kNan, m.status);
+        continue;
+      }
+      // The location of a minimum at an end of the sweep stays there.
+      const std::string status = location && m.boundary && m.statuses[i] == kOk ? kSweepEnd : m.statuses[i];
+      add(stencils_[i], quantity, mode, m.v, y, sign * values[i], status);
+    }
+  }
+
+  void minimum(const MinDamping& md) {
+    const int j = mode_index(md.mode);
+    const double required = md.required_structural_damping;
+    const bool real = std::abs(md.damping) == 1.0;
+    constexpr const char* kValue = "least_damping";
+    constexpr const char* kWhere = "least_damping_velocity";
+    constexpr const char* kRequired = "required_structural_damping";
+    // The oscillatory minimum: the least damping itself, or (when that is a real root) the one
+    // required damping refers to, refined from its grid point.
+    Minimum m = with_status(kNotLocated);
+    const int k = real ? (j >= 0 ? least_oscillatory_point(j) : -1) : -2;
+    const double start = k >= 0 ? in_.velocity[static_cast<std::size_t>(k)] : md.velocity;
+    const double target = real ? -required : md.damping;
+    if (j >= 0 && k != -1 && (!real || required > 0)) {
+      try {
+        m = oscillatory_minimum(j, start);
+      } catch (const std::exception&) {
+        m = with_status(kFailed);
+      }
+      // The refined minimum must be the analysis' (within its refinement tolerance).
+      if (m.status == kOk && std::abs(m.zeta - target) > 1e-8 + 1e-6 * std::abs(target))
+        m.status = kNotLocated;
+    }
+    if (real) {  // zeta = -1 or +1 on a real root: constant
+      add_all(kValue, md.mode, md.velocity, md.damping, 0.0, kRealRoot);
+      const bool at_start = md.velocity == in_.velocity.front();
+      add_all(kWhere, md.mode, md.velocity, md.velocity, at_start ? 0.0 : kNan,
+              at_start ? kSweepEnd : kRealRoot);
+    } else {
+      add_minimum(kValue, md.mode, m, md.velocity, m.status == kOk ? m.zeta : md.damping, m.value, 1.0, false);
+      add_minimum(kWhere, md.mode, m, md.velocity, m.status == kOk ? m.v : md.velocity, m.location, 1.0, true);
+    }
+    // Required damping max(0, -min zeta) over the oscillatory airspeeds.
+    if (required == 0.0) return add_all(kRequired, md.mode, md.velocity, 0.0, 0.0, kOk);
+    add_minimum(kRequired, md.mode, m, md.velocity, m.status == kOk ? -m.zeta : required, m.value, -1.0, false);
+  }
+
+  const SensitivityInputs& in_;
+  const CaseDefinition& def_;
+  std::optional<NeutralSubspace> neutral_;
+  std::vector<Stencil> stencils_;
+  std::vector<Sensitivity> rows_;
+};
+
+}  // namespace sensitivity_detail
+
+std::vector<Sensitivity> compute_sensitivities(const SensitivityInputs& in) {
+  if (in.model.definition().sensitivities.empty()) return {};
+  return sensitivity_detail::Engine(in).run();
+}
+
+}  // namespace ccflutter::stability

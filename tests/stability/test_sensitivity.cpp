@@ -1,0 +1,294 @@
+// Sensitivities (MODEL.md §7, stability/sensitivity.hpp): the pieces on problems with known
+// answers, and every derivative kind against central finite differences of whole analyses (the
+// modes recomputed) on the baseline aircraft with high blowing and on the Goland wing.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "ccflutter/stability/analysis.hpp"
+#include "ccflutter/stability/sensitivity.hpp"
+#include "ccflutter/study/config.hpp"
+#include "ccflutter/study/study.hpp"
+
+using namespace ccflutter;
+using stability::Sensitivity;
+
+namespace {
+
+using Complex = std::complex<double>;
+
+/// A modal system with T(p) = p^2 I + K (no damping, no aerodynamic states).
+stability::ModalSystem undamped(const Eigen::MatrixXd& K) {
+  stability::ModalSystem s;
+  const auto n = K.rows();
+  s.M = Eigen::MatrixXd::Identity(n, n);
+  s.C = Eigen::MatrixXd::Zero(n, n);
+  s.K = K;
+  s.F = Eigen::MatrixXd::Zero(n, 0);
+  s.A = Eigen::MatrixXd::Zero(0, 0);
+  s.G1 = Eigen::MatrixXd::Zero(0, n);
+  s.G2 = Eigen::MatrixXd::Zero(0, n);
+  return s;
+}
+
+/// A modal system with one aerodynamic lag state per mode: T(p) = p^2 M + p C + K - F diag(1/(p - l)) (G1 + p G2).
+stability::ModalSystem lagged(double theta) {
+  stability::ModalSystem s;
+  s.M = (Eigen::MatrixXd(2, 2) << 1.0, 0.1, 0.1, 2.0).finished();
+  s.C = (Eigen::MatrixXd(2, 2) << 0.3, -0.2, 0.4, 0.1).finished();
+  s.K = (Eigen::MatrixXd(2, 2) << 4.0 + theta, 1.0, -2.0 * theta, 9.0).finished();
+  s.F = (Eigen::MatrixXd(2, 2) << 0.5, 0.1, -0.3, 0.7).finished();
+  s.A = (Eigen::MatrixXd(2, 2) << -1.5, 0.0, 0.0, -4.0).finished();
+  s.G1 = (Eigen::MatrixXd(2, 2) << 1.0, theta, 0.2, -0.5).finished();
+  s.G2 = (Eigen::MatrixXd(2, 2) << 0.1, 0.0, 0.3 * theta, 0.2).finished();
+  return s;
+}
+
+/// All roots of a lagged system from its first-order state matrix (for the reference).
+std::vector<Complex> state_roots(const stability::ModalSystem& s) {
+  const Eigen::MatrixXd A = stability::AeroelasticModel::state_matrix(s);
+  Eigen::EigenSolver<Eigen::MatrixXd> es(A);
+  std::vector<Complex> out;
+  for (int k = 0; k < A.rows(); ++k) out.push_back(es.eigenvalues()(k));
+  return out;
+}
+
+Complex nearest(const std::vector<Complex>& roots, Complex p) {
+  Complex best = roots.front();
+  for (const auto& r : roots)
+    if (std::abs(r - p) < std::abs(best - p)) best = r;
+  return best;
+}
+
+}  // namespace
+
+TEST_CASE("Transfer evaluates T(p) and dT/dp of a modal system", "[sensitivity]") {
+  const auto s = lagged(0.3);
+  const stability::Transfer t(s);
+  const Complex p(-0.2, 1.7);
+  Eigen::MatrixXcd T, dT;
+  t.evaluate(p, T, dT);
+  // T(p) directly: p^2 M + p C + K - F (pI - A)^-1 (G1 + p G2)
+  const Eigen::MatrixXcd direct =
+      (p * p) * s.M.cast<Complex>() + p * s.C.cast<Complex>() + s.K.cast<Complex>() -
+      s.F.cast<Complex>() * (p * Eigen::MatrixXcd::Identity(2, 2) - s.A.cast<Complex>()).inverse() *
+          (s.G1.cast<Complex>() + p * s.G2.cast<Complex>());
+  CHECK((T - direct).norm() < 1e-13 * direct.norm());
+  const Complex h(1e-6, 0.0);
+  const Eigen::MatrixXcd fd = (t.at(p + h) - t.at(p - h)) / (2.0 * h);
+  CHECK((dT - fd).norm() < 1e-8 * dT.norm());
+  // Every root of det T is an eigenvalue of the first-order state matrix (and the reverse).
+  for (const Complex r : state_roots(s)) {
+    const auto root = stability::solve_root(t, r + Complex(1e-3, 1e-3));
+    REQUIRE(root.converged);
+    CHECK(std::abs(root.p - r) < 1e-10 * std::abs(r));
+    CHECK((t.at(root.p) * root.z).norm() < 1e-12 * t.at(root.p).norm());
+    CHECK((root.y.adjoint() * t.at(root.p)).norm() < 1e-12 * t.at(root.p).norm());
+  }
+}
+
+TEST_CASE("the eigenvalue derivative -(y^H T_theta z)/(y^H T_p z) equals the root's motion", "[sensitivity]") {
+  const double theta = 0.3, h = 1e-6;
+  const stability::Transfer t(lagged(theta));
+  for (const Complex r : state_roots(lagged(theta))) {
+    if (r.imag() < 0) continue;
+    const auto root = stability::solve_root(t, r);
+    REQUIRE(root.converged);
+    const Eigen::MatrixXcd D = (stability::Transfer(lagged(theta + h)).at(root.p) -
+                                stability::Transfer(lagged(theta - h)).at(root.p)) / (2 * h);
+    const Complex analytic = stability::root_derivative(root, D);
+    // Reference: the eigenvalues of the state matrices at theta +- H, matched by distance.
+    const double H = 1e-4;
+    const Complex fd = (nearest(state_roots(lagged(theta + H)), r) -
+                        nearest(state_roots(lagged(theta - H)), r)) / (2 * H);
+    INFO("root " << r << " analytic " << analytic << " fd " << fd);
+    CHECK(std::abs(analytic - fd) < 1e-6 * std::abs(fd));
+    // The damping derivative follows from dp.
+    const double dz = stability::damping_derivative(root.p, analytic);
+    const double zfd = (stability::damping_ratio(nearest(state_roots(lagged(theta + H)), r)) -
+                        stability::damping_ratio(nearest(state_roots(lagged(theta - H)), r))) / (2 * H);
+    CHECK(std::abs(dz - zfd) < 1e-6 * std::abs(zfd) + 1e-12);
+  }
+}
+
+TEST_CASE("repeated roots are recognised, never differentiated", "[sensitivity]") {
+  // K = [[1, a], [-a, 4]]: eigenvalues of K are 2.5 +- sqrt(2.25 - a^2); at a = 1.5 they meet in a
+  // Jordan block and p = i sqrt(2.5) is a defective double root (frequency coalescence).
+  const auto K = [](double a) { return (Eigen::MatrixXd(2, 2) << 1.0, a, -a, 4.0).finished(); };
+  const Complex p0(0.0, std::sqrt(2.5));
+  const auto jordan = stability::solve_root(stability::Transfer(undamped(K(1.5))), p0 + Complex(0, 1e-3));
+  CHECK(jordan.separation < stability::kRepeatedRootSeparation);
+  // Semisimple double root: two independent null vectors.
+  const Eigen::MatrixXd K2 = Eigen::Vector2d(2.5, 2.5).asDiagonal();
+  const auto semisimple = stability::solve_root(stability::Transfer(undamped(K2)), p0 + Complex(1e-3, 0));
+  REQUIRE(semisimple.converged);
+  CHECK(semisimple.separation < stability::kRepeatedRootSeparation);
+  // Well apart (a = 0.5): a simple root with a separation of order 1.
+  const auto simple = stability::solve_root(stability::Transfer(undamped(K(0.5))), Complex(0, 1.1));
+  REQUIRE(simple.converged);
+  CHECK(simple.separation > 0.1);
+}
+
+namespace {
+
+const char* kHighBlowingMap = "{schedule: constant_pressure_ratio, cmu_mach2: 0.004}";
+
+study::Value config_tree(const std::string& name) {
+  study::Value tree = study::load_yaml_file(std::string(CCFLUTTER_SOURCE_DIR) + "/configs/" + name + ".yaml");
+  if (name == "baseline") study::set_path(tree, "wing.blowing", study::parse_yaml(kHighBlowingMap, "test"));
+  return tree;
+}
+
+study::InputCache& cache() {
+  static study::InputCache c;
+  return c;
+}
+
+stability::CaseDefinition definition(study::Value tree, const std::vector<std::string>& keys) {
+  study::Value list = study::Value::sequence();
+  for (const auto& k : keys) list.push_back(study::Value::scalar(k));
+  study::set_path(tree, "analysis.sensitivities", list);
+  return study::parse_case_config(tree, cache()).definition;
+}
+
+/// The whole analysis with `key` set to `x`, asked for the sensitivities to `key` only: its rows
+/// hold the events as refined for differentiation (quantity_value), the reference's values.
+stability::CaseResult analyse_at(study::Value tree, const std::string& key, double x) {
+  study::set_path(tree, key, study::Value::number(x));
+  const auto r = stability::analyse_case(definition(tree, {key}));
+  REQUIRE(r.status == stability::CaseStatus::Ok);
+  return r;
+}
+
+/// The rows of one parameter, in event order.
+std::vector<Sensitivity> rows_of(const stability::CaseResult& r, const std::string& key) {
+  std::vector<Sensitivity> out;
+  for (const auto& s : r.sensitivities)
+    if (s.parameter == key) out.push_back(s);
+  return out;
+}
+
+struct Agreement {
+  std::string key, quantity, mode;
+  double analytic, reference, relative, normalised, step;
+  std::string status;
+};
+
+/// Every ok row of `key` against the fourth-order central difference of the refined events of
+/// whole analyses at theta +- H, +- 2H (modes recomputed); H relative `relative_step`, or a
+/// quarter of it, and so on, for a crossing whose stencil crosses a grid line of the airfoil data
+/// (there the event has no derivative).
+std::vector<Agreement> compare_with_whole_analyses(const std::string& config, const std::string& key,
+                                                   const stability::CaseResult& analytic,
+                                                   double relative_step) {
+  const study::Value tree = config_tree(config);
+  const double theta = *study::find_path(tree, key)->as_number();
+  const auto base = study::parse_case_config(tree, cache()).definition;
+  const auto rows = rows_of(analytic, key);
+  std::vector<Agreement> out;
+  std::vector<bool> done(rows.size(), false);
+  for (std::size_t i = 0; i < rows.size(); ++i) done[i] = rows[i].status != "ok";
+  double H = relative_step * (theta != 0 ? std::abs(theta) : 1.0);
+  for (int attempt = 0; attempt < 4; ++attempt, H /= 4) {
+    std::vector<std::vector<Sensitivity>> at;
+    std::vector<stability::CaseDefinition> defs;
+    for (const double o : {-2 * H, -H, H, 2 * H}) {
+      at.push_back(rows_of(analyse_at(tree, key, theta + o), key));
+      study::Value t = tree;
+      study::set_path(t, key, study::Value::number(theta + o));
+      defs.push_back(study::parse_case_config(t, cache()).definition);
+      REQUIRE(at.back().size() == rows.size());
+    }
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const auto& r = rows[i];
+      for (const auto& a : at) REQUIRE((a[i].quantity == r.quantity && a[i].mode == r.mode));
+      if (r.status != "ok" || done[i]) continue;
+      // An event crossing a table grid line between the stencil points has no derivative there
+      // (a corner minimum sits on one and moves with it: no check).
+      const bool corner = stability::smooth_half_width(base, r.event_velocity, 1e-6 * r.event_velocity) == 0.0;
+      bool straddles = false;
+      if (!corner)
+        for (std::size_t k = 0; k < 4; ++k)
+          straddles = straddles || stability::aero_piece(defs[k], at[k][i].event_velocity) !=
+                                       stability::aero_piece(base, r.event_velocity);
+      if (straddles) continue;
+      done[i] = true;
+      const double y[4] = {at[0][i].quantity_value, at[1][i].quantity_value,
+                           at[2][i].quantity_value, at[3][i].quantity_value};
+      const double reference = (8 * (y[2] - y[1]) - (y[3] - y[0])) / (12 * H);
+      const double rel = std::abs(r.derivative - reference) / std::max(std::abs(reference), 1e-300);
+      out.push_back({key, r.quantity, r.mode, r.derivative, reference, rel, r.normalised, H, r.status});
+    }
+    if (std::all_of(done.begin(), done.end(), [](bool b) { return b; })) break;
+  }
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    if (rows[i].status == "ok" && !done[i])
+      FAIL("every finite-difference stencil of " << key << " -> " << rows[i].quantity << " ("
+                                                 << rows[i].mode << ") crosses a table grid line");
+  return out;
+}
+
+void report(const std::vector<Agreement>& all) {
+  if (!std::getenv("CCFLUTTER_SENSITIVITY_REPORT")) return;
+  for (const auto& a : all)
+    fmt::print("{:<24} {:<28} {:<3} analytic {:>14.8g} fd {:>14.8g} rel {:9.2e} normalised {:10.4g} H {:.3g}\n",
+               a.key, a.quantity, a.mode, a.analytic, a.reference, a.relative, a.normalised, a.step);
+}
+
+/// Relative 1e-5 where the derivative matters (|normalised| >= 1e-4, or per unit of a parameter
+/// at zero); below that the reference itself is at its noise floor: absolute 1e-5 of the scale
+/// y/theta (1e-9 in normalised terms).
+void check_agreement(const std::vector<Agreement>& all, const stability::CaseResult& r) {
+  for (const auto& a : all) {
+    INFO(a.key << " -> " << a.quantity << " (" << a.mode << "): analytic " << a.analytic
+                << ", finite difference " << a.reference << " (H " << a.step << "), relative "
+                << a.relative);
+    const bool tiny = std::isfinite(a.normalised) && std::abs(a.normalised) < 1e-4;
+    if (!tiny) {
+      CHECK(a.relative <= 1e-5);
+    } else {
+      const double scale = std::abs(a.analytic / a.normalised);  // |y / theta|
+      CHECK(std::abs(a.analytic - a.reference) <= 1e-9 * scale);
+    }
+  }
+  (void)r;
+}
+
+}  // namespace
+
+TEST_CASE("baseline aircraft, high blowing: every derivative equals finite differences of whole analyses", "[sensitivity][whole]") {
+  const std::vector<std::string> keys = {"wing.EI", "wing.GJ", "fuselage.pitch_inertia",
+                                         "wing.root_offset", "wing.sweep", "wing.blowing.cmu_mach2"};
+  const auto r = stability::analyse_case(definition(config_tree("baseline"), keys));
+  REQUIRE(r.status == stability::CaseStatus::Ok);
+  std::vector<Agreement> all;
+  for (const auto& k : keys) {
+    const auto a = compare_with_whole_analyses("baseline", k, r, 1e-3);
+    all.insert(all.end(), a.begin(), a.end());
+  }
+  report(all);
+  check_agreement(all, r);
+  // Every derivative kind is checked: crossings, least damping and where, required damping.
+  for (const char* q : {"flutter_recovery", "flutter_onset", "divergence_recovery", "least_damping",
+                        "least_damping_velocity", "required_structural_damping"})
+    CHECK(std::any_of(all.begin(), all.end(), [&](const Agreement& a) { return a.quantity == q; }));
+}
+
+TEST_CASE("Goland wing: derivatives to EI and GJ equal finite differences of whole analyses", "[sensitivity][whole]") {
+  const std::vector<std::string> keys = {"wing.EI", "wing.GJ"};
+  const auto r = stability::analyse_case(definition(config_tree("goland"), keys));
+  REQUIRE(r.status == stability::CaseStatus::Ok);
+  std::vector<Agreement> all;
+  for (const auto& k : keys) {
+    const auto a = compare_with_whole_analyses("goland", k, r, 1e-3);
+    all.insert(all.end(), a.begin(), a.end());
+  }
+  report(all);
+  check_agreement(all, r);
+  CHECK(std::any_of(all.begin(), all.end(), [](const Agreement& a) { return a.quantity == "flutter_onset"; }));
+  CHECK(std::any_of(all.begin(), all.end(), [](const Agreement& a) { return a.quantity == "required_structural_damping"; }));
+}
