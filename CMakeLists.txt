@@ -31,7 +31,8 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(fmt REQUIRED)
-find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(HDF5 REQUIRED COMPONENTS C HL)   # HL: H5DS dimension scales
+find_package(Spectra 1.0 REQUIRED CONFIG)     # libspectra-dev ships spectra-config.cmake
 find_package(SuiteSparseCholmod REQUIRED)   # cmake/FindSuiteSparseCholmod.cmake (no config shipped)
 find_package(OpenSSL REQUIRED)            # SHA-256 for case keys and file content hashes
 find_package(nlohmann_json 3 REQUIRED)   # JSON output (summary --json, modes --json, ...)
@@ -114,7 +115,8 @@ target_include_directories(ccflutter_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_include_directories(ccflutter_core SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(ccflutter_core
   PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp TBB::tbb ${HDF5_C_LIBRARIES} SuiteSparse::cholmod OpenSSL::Crypto)
+  PRIVATE yaml-cpp TBB::tbb ${HDF5_C_LIBRARIES} ${HDF5_C_HL_LIBRARIES} Spectra::Spectra
+          SuiteSparse::cholmod OpenSSL::Crypto)
 target_compile_definitions(ccflutter_core PRIVATE ${HDF5_DEFINITIONS})
 if(CCFLUTTER_MPI)
   find_package(MPI REQUIRED COMPONENTS C)
@@ -163,6 +165,21 @@ if(CCFLUTTER_TESTS)
                    $<TARGET_FILE:ccflutter> ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties("regression: reduced paper studies equal their baselines"
                        PROPERTIES TIMEOUT 900)
+  # Outcome tables and design plots (issue 15): pandas reads `ccflutter table` and its numbers
+  # equal `summary --json` for the regression baselines and a fresh run; plot_design.py draws
+  # every kind of plot with the case ids beside it.
+  add_test(NAME "scripts: ccflutter table loads in pandas and equals summary --json"
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/test_outcome_tables.py
+                   $<TARGET_FILE:ccflutter>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests/regression/baselines/reg_fig06_cantilever_high_blowing.h5
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests/regression/baselines/reg_fig10_aircraft_sweep_at_cg.h5
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests/regression/baselines/reg_r09_static_stability.h5
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests/regression/studies/reg_fig10_aircraft_sweep_at_cg.yaml
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  add_test(NAME "scripts: plot_design.py draws trend, map, search, boundary and envelope plots"
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/test_plot_design.py
+                   $<TARGET_FILE:ccflutter> ${CMAKE_CURRENT_SOURCE_DIR}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   add_test(NAME "scripts: plot_study.py draws every plot of a result file"
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/test_plot_study.sh
                    ${CMAKE_CURRENT_SOURCE_DIR}/tests/regression/baselines/reg_fig10_aircraft_sweep_at_cg.h5
@@ -219,7 +236,7 @@ if(CCFLUTTER_FUZZ)
   add_executable(fuzz_config fuzz/fuzz_config.cpp
     src/core/error.cpp src/core/units.cpp src/core/atmosphere.cpp
     src/study/value.cpp src/study/config.cpp src/study/study.cpp src/study/loader.cpp
-    src/aero/airfoil_table.cpp)
+    src/aero/airfoil_table.cpp src/stability/structural_key.cpp)
   target_compile_features(fuzz_config PRIVATE cxx_std_17)
   target_include_directories(fuzz_config PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
   set(fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)

@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "ccflutter/study/adaptive.hpp"
 #include "ccflutter/study/mpi_runner.hpp"
 #include "ccflutter/study/plan_checks.hpp"
 #include "ccflutter/study/runner.hpp"
@@ -63,9 +64,14 @@ class Progress {
     // -q silences progress, never errors: a failed case always gets its line with the reason.
     if (failed || (verbose_ && !quiet_)) {
       clear_line();
-      std::cerr << fmt::format("case {} {}: {} in {:.2f} s{}\n", p.index, p.id,
+      std::cerr << fmt::format("case {} {}: {} in {:.2f} s{}{}\n", p.index, p.id,
                                stability::to_string(r.status), seconds,
-                               r.message.empty() ? "" : " (" + r.message + ")");
+                               r.message.empty() ? "" : " (" + r.message + ")",
+                               r.status == stability::CaseStatus::Ok && verbose_
+                                   ? fmt::format(" [{} knots, {} eigen solves, {} eigen steps]",
+                                                 r.solver.knots, r.solver.eigen_solves,
+                                                 r.solver.eigen_steps)
+                                   : "");
     }
     if (quiet_) return;
     const auto now = std::chrono::steady_clock::now();
@@ -188,12 +194,21 @@ int run(const RunArgs& a, const std::string& command_line) {
   o.output = a.output.empty() ? "results/" + loaded.study.name + ".h5" : a.output;
   o.command_line = command_line;
   if (!a.shard.empty()) parse_shard(a.shard, o);
-  const auto plan = study::plan_study(loaded, o, cache);
-  // Cases of this shard that will fail for a reason the config shows (study/plan_checks.hpp).
+  // search: and refine: studies plan round by round (study/adaptive.hpp): the dry run shows round 1
+  const bool adaptive = loaded.study.adaptive != nullptr;
+  const auto plan = adaptive ? study::plan_adaptive(loaded, o, cache) : study::plan_study(loaded, o, cache);
+  // Cases of this shard that will fail for a reason the config shows (study/plan_checks.hpp); of
+  // a search or refine study, the sweep's cases its evaluations are made from.
   std::vector<study::CaseProblem> problems;
-  for (const auto& p : plan)
-    if (auto problem = study::case_problem(loaded.study.cases.at(p.index), loaded.configs.at(p.index)))
-      problems.push_back(std::move(*problem));
+  if (adaptive) {
+    for (std::size_t i = 0; i < loaded.study.cases.size(); ++i)
+      if (auto problem = study::case_problem(loaded.study.cases[i], loaded.configs[i]))
+        problems.push_back(std::move(*problem));
+  } else {
+    for (const auto& p : plan)
+      if (auto problem = study::case_problem(loaded.study.cases.at(p.index), loaded.configs.at(p.index)))
+        problems.push_back(std::move(*problem));
+  }
 
   if (a.dry_run) {
     int to_run = 0;
@@ -203,6 +218,7 @@ int run(const RunArgs& a, const std::string& command_line) {
     }
     std::cout << fmt::format("{} cases: {} to run, {} cached\n", plan.size(), to_run,
                              plan.size() - to_run);
+    if (adaptive) std::cout << "(the first round of a search/refine study: later rounds follow from its outcomes)\n";
     if (!problems.empty()) study::throw_plan_problems(problems, plan.size());  // exit 2
     return kOk;
   }
@@ -223,8 +239,11 @@ int run(const RunArgs& a, const std::string& command_line) {
     progress.finished(p, r, s);
   };
   observer.warning = [&](const std::string& w) { progress.warning(w); };
-  const auto report = coordinator ? coordinator->run(loaded, plan, o, g_stop, observer)
-                                  : study::run_study(loaded, plan, o, g_stop, observer);
+  if (adaptive && coordinator && !a.quiet)
+    std::cerr << "warning: a search/refine study runs its rounds with threads on rank 0\n";
+  const auto report = adaptive      ? study::run_adaptive(loaded, o, cache, g_stop, observer)
+                      : coordinator ? coordinator->run(loaded, plan, o, g_stop, observer)
+                                    : study::run_study(loaded, plan, o, g_stop, observer);
   progress.end();
   if (!a.quiet)
     std::cerr << fmt::format("{} cases: {} computed, {} cached, {} failed{} -> {}\n", report.cases,

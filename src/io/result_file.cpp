@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
@@ -19,6 +20,8 @@
 #include "ccflutter/core/version.hpp"
 #include "ccflutter/io/checksum.hpp"
 #include "ccflutter/io/hdf5.hpp"
+#include "ccflutter/io/outcome_table.hpp"
+#include "outcome_h5.hpp"
 
 namespace ccflutter::io {
 
@@ -29,7 +32,7 @@ using h5::Dataset;
 using h5::Group;
 using stability::CaseResult;
 
-const char* const kStudyColumns[] = {"case_id", "case_key", "status"};
+const char* const kStudyColumns[] = {"case_id", "case_key", "status", "outcomes"};
 
 // ------------------------------------------------------------------ names and validation
 
@@ -75,7 +78,7 @@ void check_swept_keys(const std::vector<std::string>& keys) {
         !seen.insert(k).second)
       throw Error(
           fmt::format("swept key '{}' cannot name a dataset in /study (empty, repeated, "
-                      "contains '/', or one of case_id, case_key, status)",
+                      "contains '/', or one of case_id, case_key, status, outcomes)",
                       k));
   }
 }
@@ -140,6 +143,18 @@ Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> from_row_major(const Datas
 
 void set_units(const Dataset& d, const std::string& units) { d.write_attribute("units", units); }
 
+// How the roots were computed (stability::SolverCounts): case attributes solver_*.
+using Count = int stability::SolverCounts::*;
+const std::pair<const char*, Count> kSolverCounts[] = {
+    {"solver_knots", &stability::SolverCounts::knots},
+    {"solver_start_steps", &stability::SolverCounts::start_steps},
+    {"solver_rejected_steps", &stability::SolverCounts::rejected_steps},
+    {"solver_eigen_steps", &stability::SolverCounts::eigen_steps},
+    {"solver_eigen_solves", &stability::SolverCounts::eigen_solves},
+    {"solver_newton_solves", &stability::SolverCounts::newton_solves},
+    {"solver_event_evaluations", &stability::SolverCounts::event_evaluations},
+    {"solver_transitions", &stability::SolverCounts::transitions}};
+
 void write_case_attributes(const Group& g, const ResultCase& c) {
   g.write_attribute("id", c.id);
   g.write_attribute("index", c.index);
@@ -150,6 +165,7 @@ void write_case_attributes(const Group& g, const ResultCase& c) {
   g.write_attribute("software_version",
                     c.software_version.empty() ? software_version() : c.software_version);
   g.write_attribute("git_commit", c.git_commit.empty() ? git_commit() : c.git_commit);
+  for (const auto& [name, count] : kSolverCounts) g.write_attribute(name, c.result.solver.*count);
 }
 
 // The curves against airspeed; velocity is the dimension scale of their first dimension.
@@ -275,9 +291,27 @@ void write_modes_and_tables(const Group& g, const CaseResult& r) {
                           v_units));
 }
 
+// Written only when known (result files; cache entries leave them to the study).
+void write_conditions(const Group& g, const CaseConditions& k) {
+  const std::pair<const char*, double> values[] = {{"density", k.density},
+                                                   {"speed_of_sound", k.speed_of_sound},
+                                                   {"structural_damping", k.structural_damping}};
+  for (const auto& [name, x] : values)
+    if (std::isfinite(x)) g.write_attribute(name, x);
+}
+
+void read_conditions(const Group& g, CaseConditions& k) {
+  const std::pair<const char*, double*> values[] = {{"density", &k.density},
+                                                    {"speed_of_sound", &k.speed_of_sound},
+                                                    {"structural_damping", &k.structural_damping}};
+  for (const auto& [name, x] : values)
+    if (g.has_attribute(name)) *x = g.read_double_attribute(name);
+}
+
 void write_case_group(const Group& cases, const ResultCase& c) {
   Group g = cases.create_group(group_name(c.id));
   write_case_attributes(g, c);
+  write_conditions(g, c.conditions);
   set_units(g.write_string("config_yaml", c.resolved_yaml), "");
   write_curves(g, c);
   write_modes_and_tables(g, c.result);
@@ -371,11 +405,14 @@ void read_case_attributes(const Group& g, ResultCase& c) {
   // Per-case provenance (files written before it have none: the caller fills in the root's).
   if (g.has_attribute("software_version")) c.software_version = g.read_string_attribute("software_version");
   if (g.has_attribute("git_commit")) c.git_commit = g.read_string_attribute("git_commit");
+  for (const auto& [name, count] : kSolverCounts)  // files before the counts have none
+    if (g.has_attribute(name)) r.solver.*count = static_cast<int>(g.read_int_attribute(name));
 }
 
 ResultCase read_case_group(const Group& g) {
   ResultCase c;
   read_case_attributes(g, c);
+  read_conditions(g, c.conditions);
   CaseResult& r = c.result;
   c.resolved_yaml = g.open_dataset("config_yaml").read_string();
   r.velocity = read_vector(g, "velocity");
@@ -435,6 +472,9 @@ void write_study(const h5::File& f, const ResultFile& rf,
     for (const auto* c : cases) texts.push_back(parameter_text(*c, rf.swept_keys[k]));
     write_parameter(study, rf.swept_keys[k], texts);
   }
+  auto tables = outcome_tables(rf);  // docs/OUTCOMES.md: computed from the cases, never stored apart
+  tables.insert(tables.end(), rf.design_tables.begin(), rf.design_tables.end());
+  write_outcome_group(study, tables);
 }
 
 std::vector<std::string> read_parameter(const Group& study, const std::string& key, std::size_t n) {
@@ -515,6 +555,9 @@ void read_cases(const h5::File& f, ResultFile& rf) {
   }
   rf.study_cases =
       f.has_attribute("study_cases") ? static_cast<int>(f.read_int_attribute("study_cases")) : 0;
+  if (study.contains("outcomes"))
+    for (auto& t : read_outcome_group(study.open_group("outcomes")))
+      if (!is_computed_table(t.name)) rf.design_tables.push_back(std::move(t));
 }
 
 // ------------------------------------------------------------------ atomic files

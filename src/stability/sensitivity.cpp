@@ -22,127 +22,47 @@ using Eigen::MatrixXd;
 using Eigen::VectorXcd;
 using Eigen::VectorXd;
 
-// ------------------------------------------------------------------ the rational form
+// ------------------------------------------------------------------ roots and their derivatives
 
-Transfer::Transfer(const ModalSystem& s)
-    : M_(s.M), C_(s.C), K_(s.K), F_(s.F), G1_(s.G1), G2_(s.G2), A_(s.A) {
-  diagonal_ = s.A.isDiagonal(0.0);
-  if (diagonal_) poles_ = s.A.diagonal();
-}
-
-void Transfer::evaluate(Cplx p, MatrixXcd& T, MatrixXcd& dT) const {
-  const int n = modes(), m = static_cast<int>(F_.cols());
-  T = (p * p) * M_.cast<Cplx>() + p * C_.cast<Cplx>() + K_.cast<Cplx>();
-  dT = (2.0 * p) * M_.cast<Cplx>() + C_.cast<Cplx>();
-  if (m == 0) return;
-  // Aerodynamic states x = (pI - A)^-1 (G1 + p G2) z; force F x.
-  const MatrixXcd G = G1_.cast<Cplx>() + p * G2_.cast<Cplx>();
-  MatrixXcd X(m, n), dX(m, n);
-  if (diagonal_) {
-    for (int k = 0; k < m; ++k) {
-      const Cplx c = 1.0 / (p - poles_(k));
-      X.row(k) = c * G.row(k);
-      // d/dp [c (G1 + p G2)] = -c^2 (G1 + p G2) + c G2
-      dX.row(k) = -c * X.row(k) + c * G2_.row(k).cast<Cplx>();
-    }
-  } else {
-    const Eigen::PartialPivLU<MatrixXcd> lu(p * MatrixXcd::Identity(m, m) - A_.cast<Cplx>());
-    X = lu.solve(G);
-    dX = lu.solve(G2_.cast<Cplx>() - X);
-  }
-  T.noalias() -= F_.cast<Cplx>() * X;
-  dT.noalias() -= F_.cast<Cplx>() * dX;
-}
-
-MatrixXcd Transfer::at(Cplx p) const {
-  MatrixXcd T, dT;
-  evaluate(p, T, dT);
+MatrixXcd form_at(const RationalForm& form, Cplx p) {
+  MatrixXcd T;
+  form.evaluate(p, T);
   return T;
 }
 
-MatrixXd Transfer::zero_root_matrix(double velocity, const std::optional<NeutralSubspace>& neutral) const {
-  // At p = 0 (every pole negative): T(0) = K + F A^-1 G1, T'(0) = C + F A^-2 G1 + F A^-1 G2.
-  MatrixXd T0 = K_, dT0 = C_;
-  const int m = static_cast<int>(F_.cols());
-  MatrixXd AinvG1, AinvG2, Ainv2G1, Ainv2G2;
-  if (m > 0) {
-    const Eigen::PartialPivLU<MatrixXd> lu(A_);
-    AinvG1 = lu.solve(G1_);
-    AinvG2 = lu.solve(G2_);
-    Ainv2G1 = lu.solve(AinvG1);
-    Ainv2G2 = lu.solve(AinvG2);
-    T0 += F_ * AinvG1;
-    dT0 += F_ * Ainv2G1 + F_ * AinvG2;
-  }
-  if (!neutral) return T0;
-  // Altitude: T(p) U = p a(p), a(0) = (C + F A^-1 G2) U; climb: column T'(0) P + V a'(0),
-  // a'(0) = (M + F A^-2 G2) U (roots.cpp, zero_crossing_sign). Rigid coordinates are 0 and 1.
-  MatrixXd a0 = C_, da0 = M_;
-  if (m > 0) {
-    a0 += F_ * AinvG2;
-    da0 += F_ * Ainv2G2;
-  }
-  T0.col(0) = a0 * neutral->plunge;
-  T0.col(1) = dT0 * neutral->pitch + velocity * (da0 * neutral->plunge);
-  return T0;
-}
-
-// ------------------------------------------------------------------ roots and their derivatives
-
-RootPoint solve_root(const Transfer& t, Cplx guess) {
+RootPoint solve_root(const RationalForm& form, Cplx guess, const VectorXcd& z0, double scale) {
   RootPoint r;
-  r.p = guess;
+  NewtonOptions options;
+  options.scale = scale;
+  options.max_iterations = 20;
+  const VectorXcd start = z0.size() == form.modes() ? z0 : VectorXcd::Ones(form.modes()).eval();
+  const NewtonRoot root = newton_root(form, guess, start, options);
+  r.p = root.p;
+  r.z = root.z;
   MatrixXcd T, dT;
-  const int n = t.modes();
-  double last = std::numeric_limits<double>::infinity();
-  bool multiple = false;
-  for (int it = 0; it < 40; ++it) {
-    t.evaluate(r.p, T, dT);
-    const Eigen::PartialPivLU<MatrixXcd> lu(T);
-    const Cplx trace = lu.solve(dT).trace();  // d/dp log det T
-    if (!std::isfinite(std::abs(trace))) {       // T exactly singular: at the root
-      r.converged = true;
-      break;
-    }
-    const Cplx step = 1.0 / trace;
-    r.p -= step;
-    if (!std::isfinite(std::abs(r.p))) return r;
-    const double size = std::abs(step);
-    if (size <= 1e-15 * std::abs(r.p)) {
-      r.converged = true;
-      break;
-    }
-    // Newton on det T converges only linearly to a root of multiplicity m (steps shrinking by
-    // (m - 1)/m): a repeated root, recognised as such once the steps are small.
-    multiple = it > 8 && size > 0.3 * last && size < 0.9 * last;
-    last = size;
-    if (multiple && size <= 1e-9 * std::abs(r.p)) break;
-  }
-  if (multiple && !r.converged) {
+  form.evaluate(r.p, T, dT);
+  const double dt_norm = std::max(dT.norm(), std::numeric_limits<double>::min());
+  if (root.converged()) {
     r.converged = true;
-    t.evaluate(r.p, T, dT);
-    const Eigen::JacobiSVD<MatrixXcd> svd(T, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    r.z = svd.matrixV().col(n - 1);
-    r.y = svd.matrixU().col(n - 1);
-    r.ytz = r.y.dot(dT * r.z);
-    r.separation = 0.0;
+    r.y = root.y;
+    // y^H T_p z = 1 with z of unit norm: |y| ||T_p|| is about 1 for a well separated simple
+    // root and unbounded as two roots coalesce (the left and right vectors turn orthogonal
+    // through T_p).
+    r.separation = 1.0 / (r.y.norm() * dt_norm);
     return r;
   }
-  if (!r.converged) return r;
-  t.evaluate(r.p, T, dT);
+  // Newton converges only linearly to a defective double root and stops: a repeated root when
+  // T is nearly singular there with its singular vectors orthogonal through T_p.
+  if (!std::isfinite(std::abs(r.p))) return r;
   const Eigen::JacobiSVD<MatrixXcd> svd(T, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  r.z = svd.matrixV().col(n - 1);
-  r.y = svd.matrixU().col(n - 1);
-  r.ytz = r.y.dot(dT * r.z);  // dot() conjugates its first argument: y^H T_p z
-  const double scale = std::max(dT.norm(), std::numeric_limits<double>::min());
-  r.separation = std::abs(r.ytz) / scale;
-  // A second (near-)null direction: a semisimple repeated root.
+  const int n = form.modes();
   const auto& sigma = svd.singularValues();
-  if (n >= 2 && sigma(n - 2) <= 1e-10 * sigma(0)) r.separation = 0.0;
+  const Cplx ytz = svd.matrixU().col(n - 1).dot(dT * svd.matrixV().col(n - 1));
+  r.repeated = sigma(n - 1) <= 1e-6 * sigma(0) && std::abs(ytz) / dt_norm < 1e-3;
   return r;
 }
 
-Cplx root_derivative(const RootPoint& r, const MatrixXcd& D) { return -r.y.dot(D * r.z) / r.ytz; }
+Cplx eigenvalue_derivative(const RootPoint& r, const MatrixXcd& D) { return -r.y.dot(D * r.z); }
 
 double damping_derivative(Cplx p, Cplx dp) {
   const double a = std::abs(p);
@@ -355,7 +275,12 @@ constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 /// Relative airspeed steps: T_V at fixed p (assembly, exact to rounding), and the stencil of
 /// the second derivatives at a minimum (roots, exact to rounding).
 constexpr double kTransferStep = 1e-4;
-static const double kMinimumStep = std::getenv("SENS_MINSTEP") ? std::atof(std::getenv("SENS_MINSTEP")) : 1e-4;
+/// A crossing's root must meet its condition to this (damping ratio; least singular value of
+/// T~(0) relative to the largest): the analysis refined it to 1e-10 in airspeed.
+constexpr double kCrossingCheck = 1e-6;
+/// |zeta_V| V below this: the root touches the threshold (tangency), no crossing derivative.
+constexpr double kTangencySlope = 1e-8;
+constexpr double kMinimumStep = 1e-4;
 
 /// Newton in V has converged: the step is at rounding level, or below 1e-8 v and no longer
 /// shrinking (the noise floor of the derivatives; the event is then known to 1e-8 relative, which
@@ -438,34 +363,43 @@ class Engine {
     return true;
   }
 
-  Transfer transfer(const AeroelasticModel& m, double v) const { return Transfer(m.modal_system(v)); }
+  static RationalForm form(const AeroelasticModel& m, const std::optional<NeutralSubspace>& neutral,
+                           double v) {
+    return rational_form(m.modal_system(v), neutral, v);
+  }
+  RationalForm base_form(double v) const { return form(in_.model, neutral_, v); }
+  RootPoint root_at(double v, Cplx p, const VectorXcd& z) const {
+    return solve_root(base_form(v), p, z, in_.scale);
+  }
+  static bool repeated(const RootPoint& r) {
+    return r.repeated || (r.converged && r.separation < kRepeatedRootSeparation);
+  }
 
   /// dT/dtheta at (p, v).
   MatrixXcd dT(const Stencil& s, double v, Cplx p) const {
     MatrixXcd D = MatrixXcd::Zero(def_modes(), def_modes());
     for (std::size_t k = 0; k < s.models.size(); ++k)
-      D += s.parameter->stencil[k].weight * transfer(*s.models[k], v).at(p);
+      D += s.parameter->stencil[k].weight * form_at(form(*s.models[k], s.neutral[k], v), p);
     return D;
   }
   int def_modes() const { return in_.model.modes(); }
 
   /// zeta_theta of a root at v.
   double zeta_theta(const Stencil& s, const RootPoint& r, double v) const {
-    return damping_derivative(r.p, root_derivative(r, dT(s, v, r.p)));
+    return damping_derivative(r.p, eigenvalue_derivative(r, dT(s, v, r.p)));
   }
 
-  Local local(Cplx guess, double v) const {
+  Local local(Cplx guess, const VectorXcd& z, double v) const {
     Local L;
     L.v = v;
-    L.root = solve_root(transfer(in_.model, v), guess);
+    L.root = root_at(v, guess, z);
     if (!L.root.converged) return L;
     L.zeta = damping_ratio(L.root.p);
     const double d = smooth_half_width(def_, v, kTransferStep * v);
     L.on_edge = d == 0.0;
     if (L.on_edge) return L;
-    const MatrixXcd TV =
-        (transfer(in_.model, v + d).at(L.root.p) - transfer(in_.model, v - d).at(L.root.p)) / (2 * d);
-    L.dpdv = root_derivative(L.root, TV);
+    const MatrixXcd TV = (form_at(base_form(v + d), L.root.p) - form_at(base_form(v - d), L.root.p)) / (2 * d);
+    L.dpdv = eigenvalue_derivative(L.root, TV);
     L.zeta_v = damping_derivative(L.root.p, L.dpdv);
     return L;
   }
@@ -518,100 +452,67 @@ class Engine {
     }
   }
 
-  /// Refines the crossing of zeta = -zeta_s by Newton in V on the tracked root.
+  /// A flutter crossing, refined on the continuation to kCrossingTolerance (crossings.hpp):
+  /// g(V, theta) = zeta + zeta_s = 0, dV_c/dtheta = -(zeta_theta + dzeta_s/dtheta) / zeta_V.
   void flutter(const Crossing& c, const std::string& quantity) {
     const int j = mode_index(c.mode);
     const auto guess = j >= 0 ? in_.root(j, c.velocity) : std::nullopt;
     if (!guess) return add_all(quantity, c.mode, c.velocity, c.velocity, kNan, kNotLocated);
-    const double zeta_s = def_.structural_damping;
-    Local L;
-    Cplx p = *guess;
-    double v = c.velocity, last = kNan;
-    std::string status = kNotLocated;
-    for (int it = 0; it < 12; ++it) {
-      L = local(p, v);
-      if (!L.root.converged) break;
-      if (L.root.separation < kRepeatedRootSeparation) {
-        status = kRepeated;
-        break;
-      }
-      if (L.on_edge) {
-        status = kGridLine;
-        break;
-      }
-      if (!(std::abs(L.zeta_v) * v > 1e-8)) {
-        status = kTangency;
-        break;
-      }
-      const double dv = -(L.zeta + zeta_s) / L.zeta_v;
-      if (std::abs(v + dv - c.velocity) > 1e-3 * c.velocity) break;
-      if (converged(dv, v, last)) {
-        status = kOk;
-        break;
-      }
-      last = std::abs(dv);
-      p = L.root.p + L.dpdv * dv;
-      v += dv;
-    }
-    if (status != kOk) return add_all(quantity, c.mode, c.velocity, c.velocity, kNan, status);
-    for (const auto& s : stencils_) {
-      if (!s.error.empty() || !in_piece(s, L.v)) {
-        add(s, quantity, c.mode, L.v, L.v, kNan, kGridLine);
-        continue;
-      }
-      const double zt = zeta_theta(s, L.root, L.v);
-      add(s, quantity, c.mode, L.v, L.v, -(zt + s.zeta_s_slope) / L.zeta_v, kOk);
-    }
-  }
-
-  /// Refines the zero of the zero-root matrix's least singular value by Newton in V.
-  void divergence(const Crossing& c, const std::string& quantity) {
-    double v = c.velocity, last = kNan;
-    std::string status = kNotLocated;
-    VectorXd left, right;
-    double xv = 0.0;
-    for (int it = 0; it < 12; ++it) {
-      const MatrixXd X = transfer(in_.model, v).zero_root_matrix(v, neutral_);
-      const Eigen::JacobiSVD<MatrixXd> svd(X, Eigen::ComputeFullU | Eigen::ComputeFullV);
-      const int n = static_cast<int>(X.rows());
-      left = svd.matrixU().col(n - 1);
-      right = svd.matrixV().col(n - 1);
-      if (n >= 2 && svd.singularValues()(n - 2) <= 1e-10 * svd.singularValues()(0)) {
-        status = kRepeated;
-        break;
-      }
-      const double d = smooth_half_width(def_, v, kTransferStep * v);
-      if (d == 0.0) {
-        status = kGridLine;
-        break;
-      }
-      const MatrixXd XV = (transfer(in_.model, v + d).zero_root_matrix(v + d, neutral_) -
-                           transfer(in_.model, v - d).zero_root_matrix(v - d, neutral_)) / (2 * d);
-      const double f = left.dot(X * right);
-      xv = left.dot(XV * right);
-      if (!(std::abs(xv) * v > 1e-12 * svd.singularValues()(0))) {
-        status = kTangency;
-        break;
-      }
-      const double dv = -f / xv;
-      if (std::abs(v + dv - c.velocity) > 1e-3 * c.velocity) break;
-      if (converged(dv, v, last)) {
-        status = kOk;
-        break;
-      }
-      last = std::abs(dv);
-      v += dv;
-    }
-    if (status != kOk) return add_all(quantity, c.mode, c.velocity, c.velocity, kNan, status);
+    const double v = c.velocity;
+    const Local L = local(guess->p, guess->z, v);
+    std::string status = kOk;
+    if (repeated(L.root))
+      status = kRepeated;
+    else if (!L.root.converged || std::abs(L.zeta + def_.structural_damping) > kCrossingCheck)
+      status = kNotLocated;  // not the root the analysis crossed with
+    else if (L.on_edge)
+      status = kGridLine;
+    else if (!(std::abs(L.zeta_v) * v > kTangencySlope))
+      status = kTangency;
+    if (status != kOk) return add_all(quantity, c.mode, v, v, kNan, status);
     for (const auto& s : stencils_) {
       if (!s.error.empty() || !in_piece(s, v)) {
         add(s, quantity, c.mode, v, v, kNan, kGridLine);
         continue;
       }
-      MatrixXd Xt = MatrixXd::Zero(left.size(), left.size());
+      const double zt = zeta_theta(s, L.root, v);
+      add(s, quantity, c.mode, v, v, -(zt + s.zeta_s_slope) / L.zeta_v, kOk);
+    }
+  }
+
+  /// A divergence-type crossing (a real root through zero, refined on the continuation): with
+  /// X(V, theta) = T~(0) of the (deflated) form and w, x its left and right singular vectors of
+  /// the least singular value, det X = 0 there and dV_d/dtheta = -(w^T X_theta x) / (w^T X_V x).
+  void divergence(const Crossing& c, const std::string& quantity) {
+    const double v = c.velocity;
+    const auto zero = [](const RationalForm& f) { return form_at(f, 0.0).real().eval(); };
+    const MatrixXd X = zero(base_form(v));
+    const Eigen::JacobiSVD<MatrixXd> svd(X, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    const int n = static_cast<int>(X.rows());
+    const VectorXd left = svd.matrixU().col(n - 1), right = svd.matrixV().col(n - 1);
+    const auto& sigma = svd.singularValues();
+    std::string status = kOk;
+    double xv = 0.0;
+    const double d = smooth_half_width(def_, v, kTransferStep * v);
+    if (n >= 2 && sigma(n - 2) <= 1e-10 * sigma(0))
+      status = kRepeated;  // two real roots at zero at once
+    else if (sigma(n - 1) > kCrossingCheck * sigma(0))
+      status = kNotLocated;
+    else if (d == 0.0)
+      status = kGridLine;
+    else {
+      xv = left.dot((zero(base_form(v + d)) - zero(base_form(v - d))) * right) / (2 * d);
+      if (!(std::abs(xv) * v > 1e-12 * sigma(0))) status = kTangency;
+    }
+    if (status != kOk) return add_all(quantity, c.mode, v, v, kNan, status);
+    for (const auto& s : stencils_) {
+      if (!s.error.empty() || !in_piece(s, v)) {
+        add(s, quantity, c.mode, v, v, kNan, kGridLine);
+        continue;
+      }
+      MatrixXd Xt = MatrixXd::Zero(n, n);
       for (std::size_t k = 0; k < s.models.size(); ++k)
-        Xt += s.parameter->stencil[k].weight *
-              transfer(*s.models[k], v).zero_root_matrix(v, s.neutral[k]);
+        Xt += s.parameter->stencil[k].weight * zero(form(*s.models[k], s.neutral[k], v));
       add(s, quantity, c.mode, v, v, -left.dot(Xt * right) / xv, kOk);
     }
   }
@@ -642,21 +543,22 @@ class Engine {
     const double side = 1e-7 * v0;
     if (smooth_half_width(def_, v0, kMinimumStep * v0) < 1e-8 * v0)
       return corner_minimum(*guess, v0 - side, v0 + side);
-    Cplx p = *guess;
+    Cplx p = guess->p;
+    VectorXcd z = guess->z;
     double v = v0, d = 0.0, zeta_vv = 0.0, last = kNan;
     Local L;
     RootPoint plus, minus;
     Minimum m = with_status(kNotLocated);
     for (int it = 0; it < 16; ++it) {
       d = smooth_half_width(def_, v, kMinimumStep * v);
-      if (d < 1e-8 * v) return corner_minimum(p, v - side, v + side);
-      L = local(p, v);
+      if (d < 1e-8 * v) return corner_minimum({p, z}, v - side, v + side);
+      L = local(p, z, v);
+      if (repeated(L.root)) return with_status(kRepeated);
       if (!L.root.converged || L.on_edge) break;
-      plus = solve_root(transfer(in_.model, v + d), L.root.p + L.dpdv * d);
-      minus = solve_root(transfer(in_.model, v - d), L.root.p - L.dpdv * d);
+      plus = root_at(v + d, L.root.p + L.dpdv * d, L.root.z);
+      minus = root_at(v - d, L.root.p - L.dpdv * d, L.root.z);
+      if (repeated(plus) || repeated(minus)) return with_status(kRepeated);
       if (!plus.converged || !minus.converged) break;
-      if (std::min({L.root.separation, plus.separation, minus.separation}) < kRepeatedRootSeparation)
-        return with_status(kRepeated);
       zeta_vv = (damping_ratio(plus.p) - 2 * L.zeta + damping_ratio(minus.p)) / (d * d);
       // Concave here, or this piece's minimum beyond its edge: the least damping of the piece is
       // at its edge downhill, a corner of the damping curve on a table grid line.
@@ -677,10 +579,11 @@ class Engine {
           const double mid = 0.5 * (in + out);
           (same_aero_piece(def_, v, mid) ? in : out) = mid;
         }
-        return corner_minimum(L.root.p, std::min(in, out), std::max(in, out));
+        return corner_minimum({L.root.p, L.root.z}, std::min(in, out), std::max(in, out));
       }
       if (std::abs(v + dv - v0) > 1e-2 * v0) break;
       p = L.root.p + L.dpdv * dv;
+      z = L.root.z;
       v += dv;
     }
     if (m.status != kOk) return m;
@@ -702,12 +605,12 @@ class Engine {
   }
 
   /// A minimum at the first or last airspeed: its location stays there.
-  Minimum boundary_minimum(Cplx guess, double v0) const {
+  Minimum boundary_minimum(const RootGuess& guess, double v0) const {
     Minimum m;
     m.boundary = true;
-    const RootPoint r = solve_root(transfer(in_.model, v0), guess);
+    const RootPoint r = root_at(v0, guess.p, guess.z);
+    if (repeated(r)) return with_status(kRepeated);
     if (!r.converged) return with_status(kNotLocated);
-    if (r.separation < kRepeatedRootSeparation) return with_status(kRepeated);
     m.v = v0;
     m.zeta = damping_ratio(r.p);
     for (const auto& s : stencils_) {
@@ -725,17 +628,17 @@ class Engine {
   ///   dzeta*/dtheta = d zeta(p) for dp = -(y^H D z)/(y^H T_p z), D = sum_k w_k T_k(p; V_k(theta_k)),
   ///   dV*/dtheta = sum_k w_k V_k(theta_k),
   /// the stencil of the system taken along the line (each point at its own line crossing).
-  Minimum corner_minimum(Cplx guess, double a, double b) const {
+  Minimum corner_minimum(const RootGuess& guess, double a, double b) const {
     const GridLine line = grid_line_between(def_, a, b);
     if (line.index < 0) return with_status(kGridLine);
     const double vk = on_grid_line(def_, line, a, b);
     if (!std::isfinite(vk)) return with_status(kGridLine);
-    const RootPoint r = solve_root(transfer(in_.model, vk), guess);
+    const RootPoint r = root_at(vk, guess.p, guess.z);
+    if (repeated(r)) return with_status(kRepeated);
     if (!r.converged) return with_status(kNotLocated);
-    if (r.separation < kRepeatedRootSeparation) return with_status(kRepeated);
     // One-sided slopes: a corner minimum has zeta falling before the line and rising after.
     const double e = 1e-6 * vk;
-    const auto zeta_at = [&](double v) { return damping_ratio(solve_root(transfer(in_.model, v), r.p).p); };
+    const auto zeta_at = [&](double v) { return damping_ratio(root_at(v, r.p, r.z).p); };
     const double before = zeta_at(vk - e) - zeta_at(vk - 2 * e), after = zeta_at(vk + 2 * e) - zeta_at(vk + e);
     if (!(before < 0 && after > 0) || !same_aero_piece(def_, vk - 2 * e, vk - e) ||
         !same_aero_piece(def_, vk + e, vk + 2 * e))
@@ -756,10 +659,10 @@ class Engine {
         ok = std::isfinite(vk_k);
         if (!ok) break;
         location += w * vk_k;
-        D += w * transfer(*s.models[k], vk_k).at(r.p);
+        D += w * form_at(form(*s.models[k], s.neutral[k], vk_k), r.p);
       }
       m.statuses.push_back(ok ? kOk : kGridLine);
-      m.value.push_back(ok ? damping_derivative(r.p, root_derivative(r, D)) : kNan);
+      m.value.push_back(ok ? damping_derivative(r.p, eigenvalue_derivative(r, D)) : kNan);
       m.location.push_back(ok ? location : kNan);
     }
     return m;

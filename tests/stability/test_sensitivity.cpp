@@ -66,41 +66,38 @@ Complex nearest(const std::vector<Complex>& roots, Complex p) {
 
 }  // namespace
 
-TEST_CASE("Transfer evaluates T(p) and dT/dp of a modal system", "[sensitivity]") {
+stability::RationalForm form_of(const stability::ModalSystem& s) {
+  return stability::rational_form(s, std::nullopt, 0.0);
+}
+
+stability::RootPoint root_near(const stability::ModalSystem& s, Complex guess) {
+  return stability::solve_root(form_of(s), guess, Eigen::VectorXcd::Ones(s.M.rows()), 1.0);
+}
+
+TEST_CASE("solve_root finds the roots of the state matrix with left and right vectors", "[sensitivity]") {
   const auto s = lagged(0.3);
-  const stability::Transfer t(s);
-  const Complex p(-0.2, 1.7);
-  Eigen::MatrixXcd T, dT;
-  t.evaluate(p, T, dT);
-  // T(p) directly: p^2 M + p C + K - F (pI - A)^-1 (G1 + p G2)
-  const Eigen::MatrixXcd direct =
-      (p * p) * s.M.cast<Complex>() + p * s.C.cast<Complex>() + s.K.cast<Complex>() -
-      s.F.cast<Complex>() * (p * Eigen::MatrixXcd::Identity(2, 2) - s.A.cast<Complex>()).inverse() *
-          (s.G1.cast<Complex>() + p * s.G2.cast<Complex>());
-  CHECK((T - direct).norm() < 1e-13 * direct.norm());
-  const Complex h(1e-6, 0.0);
-  const Eigen::MatrixXcd fd = (t.at(p + h) - t.at(p - h)) / (2.0 * h);
-  CHECK((dT - fd).norm() < 1e-8 * dT.norm());
-  // Every root of det T is an eigenvalue of the first-order state matrix (and the reverse).
+  const auto form = form_of(s);
   for (const Complex r : state_roots(s)) {
-    const auto root = stability::solve_root(t, r + Complex(1e-3, 1e-3));
+    if (r.imag() < 0) continue;
+    const auto root = root_near(s, r + Complex(1e-3, 1e-3));
     REQUIRE(root.converged);
     CHECK(std::abs(root.p - r) < 1e-10 * std::abs(r));
-    CHECK((t.at(root.p) * root.z).norm() < 1e-12 * t.at(root.p).norm());
-    CHECK((root.y.adjoint() * t.at(root.p)).norm() < 1e-12 * t.at(root.p).norm());
+    const Eigen::MatrixXcd T = stability::form_at(form, root.p);
+    CHECK((T * root.z).norm() < 1e-12 * T.norm());
+    CHECK((root.y.adjoint() * T).norm() < 1e-12 * T.norm() * root.y.norm());
   }
 }
 
 TEST_CASE("the eigenvalue derivative -(y^H T_theta z)/(y^H T_p z) equals the root's motion", "[sensitivity]") {
   const double theta = 0.3, h = 1e-6;
-  const stability::Transfer t(lagged(theta));
+  int checked = 0;
   for (const Complex r : state_roots(lagged(theta))) {
     if (r.imag() < 0) continue;
-    const auto root = stability::solve_root(t, r);
+    const auto root = root_near(lagged(theta), r);
     REQUIRE(root.converged);
-    const Eigen::MatrixXcd D = (stability::Transfer(lagged(theta + h)).at(root.p) -
-                                stability::Transfer(lagged(theta - h)).at(root.p)) / (2 * h);
-    const Complex analytic = stability::root_derivative(root, D);
+    const Eigen::MatrixXcd D = (stability::form_at(form_of(lagged(theta + h)), root.p) -
+                                stability::form_at(form_of(lagged(theta - h)), root.p)) / (2 * h);
+    const Complex analytic = stability::eigenvalue_derivative(root, D);
     // Reference: the eigenvalues of the state matrices at theta +- H, matched by distance.
     const double H = 1e-4;
     const Complex fd = (nearest(state_roots(lagged(theta + H)), r) -
@@ -112,7 +109,9 @@ TEST_CASE("the eigenvalue derivative -(y^H T_theta z)/(y^H T_p z) equals the roo
     const double zfd = (stability::damping_ratio(nearest(state_roots(lagged(theta + H)), r)) -
                         stability::damping_ratio(nearest(state_roots(lagged(theta - H)), r))) / (2 * H);
     CHECK(std::abs(dz - zfd) < 1e-6 * std::abs(zfd) + 1e-12);
+    ++checked;
   }
+  CHECK(checked >= 2);
 }
 
 TEST_CASE("repeated roots are recognised, never differentiated", "[sensitivity]") {
@@ -120,16 +119,16 @@ TEST_CASE("repeated roots are recognised, never differentiated", "[sensitivity]"
   // Jordan block and p = i sqrt(2.5) is a defective double root (frequency coalescence).
   const auto K = [](double a) { return (Eigen::MatrixXd(2, 2) << 1.0, a, -a, 4.0).finished(); };
   const Complex p0(0.0, std::sqrt(2.5));
-  const auto jordan = stability::solve_root(stability::Transfer(undamped(K(1.5))), p0 + Complex(0, 1e-3));
-  CHECK(jordan.separation < stability::kRepeatedRootSeparation);
-  // Semisimple double root: two independent null vectors.
-  const Eigen::MatrixXd K2 = Eigen::Vector2d(2.5, 2.5).asDiagonal();
-  const auto semisimple = stability::solve_root(stability::Transfer(undamped(K2)), p0 + Complex(1e-3, 0));
-  REQUIRE(semisimple.converged);
-  CHECK(semisimple.separation < stability::kRepeatedRootSeparation);
+  const auto jordan = root_near(undamped(K(1.5)), p0 + Complex(0, 1e-3));
+  CHECK((jordan.repeated || (jordan.converged && jordan.separation < stability::kRepeatedRootSeparation)));
+  // Nearly coalescing (a just below 1.5): simple in exact arithmetic, but its derivative is of
+  // order 1 / sqrt(2.25 - a^2): reported as repeated below the separation threshold.
+  const auto near = root_near(undamped(K(1.5 - 1e-14)), p0 + Complex(0, 1e-3));
+  CHECK((near.repeated || near.separation < stability::kRepeatedRootSeparation));
   // Well apart (a = 0.5): a simple root with a separation of order 1.
-  const auto simple = stability::solve_root(stability::Transfer(undamped(K(0.5))), Complex(0, 1.1));
+  const auto simple = root_near(undamped(K(0.5)), Complex(0, 1.1));
   REQUIRE(simple.converged);
+  CHECK(!simple.repeated);
   CHECK(simple.separation > 0.1);
 }
 

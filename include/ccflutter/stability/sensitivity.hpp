@@ -35,42 +35,26 @@
 
 namespace ccflutter::stability {
 
-/// T(p) = p^2 M + p C + K - F (pI - A)^-1 (G1 + p G2) of a modal system at one airspeed
-/// (MODEL.md §4), independent of how the analysis stores its rational form.
-class Transfer {
- public:
-  explicit Transfer(const ModalSystem& system);
-  int modes() const { return static_cast<int>(M_.rows()); }
-  /// T(p) and dT/dp.
-  void evaluate(std::complex<double> p, Eigen::MatrixXcd& T, Eigen::MatrixXcd& dT) const;
-  Eigen::MatrixXcd at(std::complex<double> p) const;
-  /// The zero-root matrix X: det X = 0 exactly where a real root crosses zero. T(0) for a
-  /// cantilever or section; for an aircraft T(0) with its plunge and pitch columns replaced by
-  /// the first-order terms along the altitude and climb directions, which divides out the neutral
-  /// double zero (as zero_crossing_sign() of roots.hpp).
-  Eigen::MatrixXd zero_root_matrix(double velocity, const std::optional<NeutralSubspace>& neutral) const;
+/// T(p) of a rational form (roots.hpp).
+Eigen::MatrixXcd form_at(const RationalForm& form, std::complex<double> p);
 
- private:
-  Eigen::MatrixXd M_, C_, K_, F_, G1_, G2_, A_;
-  Eigen::VectorXd poles_;  ///< diagonal of A (when diagonal)
-  bool diagonal_ = true;
-};
-
-/// A root of T(p) z = 0 with its right and left null vectors.
+/// A root of T(p) z = 0 with its right and left vectors.
 struct RootPoint {
   bool converged = false;
+  bool repeated = false;     ///< not converged because it is a defective double root
   std::complex<double> p;
-  Eigen::VectorXcd z, y;    ///< unit norm; T(p) z = 0, y^H T(p) = 0
-  std::complex<double> ytz;  ///< y^H T_p(p) z
-  /// |y^H T_p z| / ||T_p||_F: about 1 for a well separated simple root, 0 at a repeated root.
+  Eigen::VectorXcd z, y;     ///< newton_root's: |z| = 1, y^H T(p) = 0, y^H T_p z = 1
+  /// 1 / (|y| ||T_p||_F): about 1 for a well separated simple root, 0 at a repeated root.
   double separation = 0.0;
 };
 
-/// Newton on det T (p <- p - 1 / tr(T^-1 T_p)) from `guess`, then the null vectors from the SVD.
-RootPoint solve_root(const Transfer& t, std::complex<double> guess);
+/// newton_root (roots.hpp) from (guess, z0) with the separation of the root.
+RootPoint solve_root(const RationalForm& form, std::complex<double> guess, const Eigen::VectorXcd& z0,
+                     double scale);
 
-/// dp/dtheta = -(y^H D z) / (y^H T_p z) for D = dT/dtheta at the root.
-std::complex<double> root_derivative(const RootPoint& r, const Eigen::MatrixXcd& D);
+/// dp/dtheta = -y^H D z for D = dT/dtheta at the root (y^H T_p z = 1; root_derivative of
+/// roots.hpp with a central or any other stencil for D).
+std::complex<double> eigenvalue_derivative(const RootPoint& r, const Eigen::MatrixXcd& D);
 
 /// d zeta for a change dp of a root p (zeta = -Re p / |p|).
 double damping_derivative(std::complex<double> p, std::complex<double> dp);
@@ -105,7 +89,11 @@ std::vector<std::shared_ptr<const StructuralCase>> stencil_structures(
 
 /// The tracked root of mode `mode` (index into the case's mode labels) at airspeed v, as the
 /// analysis tracks it; nullopt when it cannot be evaluated.
-using RootQuery = std::function<std::optional<std::complex<double>>(int mode, double v)>;
+struct RootGuess {
+  std::complex<double> p;
+  Eigen::VectorXcd z;  ///< in the coordinates of the case's rational form
+};
+using RootQuery = std::function<std::optional<RootGuess>(int mode, double v)>;
 
 /// What compute_sensitivities needs from an analysed case.
 struct SensitivityInputs {
@@ -117,6 +105,7 @@ struct SensitivityInputs {
   const std::vector<MinDamping>& min_damping;
   const std::vector<double>& velocity;    ///< output airspeeds
   const Eigen::MatrixXcd& eigenvalue;     ///< tracked roots at them [nV, nM]
+  double scale = 1.0;                     ///< [rad/s] floor of root magnitudes (RootLocus::scale)
 };
 
 /// One row per event quantity and parameter of definition.sensitivities (event-major).
