@@ -281,6 +281,8 @@ constexpr double kCrossingCheck = 1e-6;
 /// |zeta_V| V below this: the root touches the threshold (tangency), no crossing derivative.
 constexpr double kTangencySlope = 1e-8;
 constexpr double kMinimumStep = 1e-4;
+/// Relative airspeed step of the location derivative of a minimum (fourth order).
+constexpr double kLocationStep = 1e-3;
 
 /// Newton in V has converged: the step is at rounding level, or below 1e-8 v and no longer
 /// shrinking (the noise floor of the derivatives; the event is then known to 1e-8 relative, which
@@ -555,11 +557,15 @@ class Engine {
       L = local(p, z, v);
       if (repeated(L.root)) return with_status(kRepeated);
       if (!L.root.converged || L.on_edge) break;
-      plus = root_at(v + d, L.root.p + L.dpdv * d, L.root.z);
-      minus = root_at(v - d, L.root.p - L.dpdv * d, L.root.z);
+      // zeta_VV as the central difference of the analytic zeta_V (a second difference of zeta
+      // itself would lose |zeta| eps / d^2 to rounding: too much at a flat minimum).
+      const Local up = local(L.root.p + L.dpdv * d, L.root.z, v + d);
+      const Local down = local(L.root.p - L.dpdv * d, L.root.z, v - d);
+      plus = up.root;
+      minus = down.root;
       if (repeated(plus) || repeated(minus)) return with_status(kRepeated);
-      if (!plus.converged || !minus.converged) break;
-      zeta_vv = (damping_ratio(plus.p) - 2 * L.zeta + damping_ratio(minus.p)) / (d * d);
+      if (!plus.converged || !minus.converged || up.on_edge || down.on_edge) break;
+      zeta_vv = (up.zeta_v - down.zeta_v) / (2 * d);
       // Concave here, or this piece's minimum beyond its edge: the least damping of the piece is
       // at its edge downhill, a corner of the damping curve on a table grid line.
       const double dv = zeta_vv > 0 ? -L.zeta_v / zeta_vv : (L.zeta_v > 0 ? -d : d);
@@ -589,8 +595,30 @@ class Engine {
     if (m.status != kOk) return m;
     m.v = v;
     m.zeta = L.zeta;
+    // The location derivative -zeta_Vtheta / zeta_VV of a flat minimum loses digits to
+    // rounding in both second derivatives: fourth-order central differences of the analytic
+    // zeta_V and zeta_theta over a wider stencil v +- D, v +- 2D inside the smooth piece
+    // (truncation (D/V)^4, rounding eps / D), the second-order one where the piece is narrow.
+    const double D = 0.5 * smooth_half_width(def_, v, 2 * kLocationStep * v);
+    std::vector<double> offsets{-d, d}, weights{-1 / (2 * d), 1 / (2 * d)};
+    std::vector<RootPoint> roots{minus, plus};
+    if (D > d) {
+      offsets = {-2 * D, -D, D, 2 * D};
+      weights = {1 / (12 * D), -8 / (12 * D), 8 / (12 * D), -1 / (12 * D)};
+      roots.clear();
+      zeta_vv = 0.0;
+      for (std::size_t k = 0; k < offsets.size(); ++k) {
+        const Local at = local(L.root.p + L.dpdv * offsets[k], L.root.z, v + offsets[k]);
+        if (repeated(at.root)) return with_status(kRepeated);
+        if (!at.root.converged || at.on_edge) return with_status(kNotLocated);
+        zeta_vv += weights[k] * at.zeta_v;
+        roots.push_back(at.root);
+      }
+    }
+    if (!(zeta_vv > 0)) return with_status(kNotLocated);
     for (const auto& s : stencils_) {
-      const bool ok = s.error.empty() && in_piece(s, v) && in_piece(s, v - d) && in_piece(s, v + d);
+      bool ok = s.error.empty() && in_piece(s, v);
+      for (const double o : offsets) ok = ok && in_piece(s, v + o);
       m.statuses.push_back(ok ? kOk : kGridLine);
       if (!ok) {
         m.value.push_back(kNan);
@@ -598,7 +626,9 @@ class Engine {
         continue;
       }
       m.value.push_back(zeta_theta(s, L.root, v));
-      const double zeta_vt = (zeta_theta(s, plus, v + d) - zeta_theta(s, minus, v - d)) / (2 * d);
+      double zeta_vt = 0.0;
+      for (std::size_t k = 0; k < offsets.size(); ++k)
+        zeta_vt += weights[k] * zeta_theta(s, roots[k], v + offsets[k]);
       m.location.push_back(-zeta_vt / zeta_vv);
     }
     return m;

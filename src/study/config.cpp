@@ -643,7 +643,7 @@ std::string parameter_units(const std::string& key, UnitSystem u) {
 /// change the structure move the modes by Nelson's method from assembled K and M, whose
 /// difference loses about 1e4 eps / h to cancellation; the others enter the aerodynamics only.
 constexpr double kStructuralStep = 1e-4;
-constexpr double kAeroStep = 1e-6;
+constexpr double kAeroStep = 1e-5;
 
 /// The case with `key` set to `x` (and no sensitivities of its own).
 std::shared_ptr<const stability::CaseDefinition> case_at(const Value& tree, const std::string& key,
