@@ -95,6 +95,25 @@ void BM_WholeCase(benchmark::State& state) {
       benchmark::Counter::kIs1000);
 }
 
+void BM_CaseSensitivities(benchmark::State& state) {
+  // One case of the baseline aircraft with high blowing as configs/baseline.yaml has it (20
+  // elements, 95 airspeeds), config parse included, without (0) and with the 6 sensitivities of
+  // issue 16 (EI, GJ, pitch inertia, root offset, sweep, cmu_mach2): acceptance <= 1.5x.
+  study::InputCache cache;
+  study::Value tree = study::load_yaml_file(kSource + "/configs/baseline.yaml");
+  study::apply_set(tree, "wing.blowing={schedule: constant_pressure_ratio, cmu_mach2: 0.004}");
+  if (state.range(0) > 0)
+    study::apply_set(tree, "analysis.sensitivities=[wing.EI, wing.GJ, fuselage.pitch_inertia, "
+                           "wing.root_offset, wing.sweep, wing.blowing.cmu_mach2]");
+  std::size_t rows = 0;
+  for (auto _ : state) {
+    const auto r = stability::analyse_case(study::parse_case_config(tree, cache).definition);
+    rows = r.sensitivities.size();
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["sensitivity_rows"] = static_cast<double>(rows);
+}
+
 double run_study_seconds(const std::string& path, int threads) {
   study::InputCache cache;
   const auto loaded = study::load_and_validate(path, {}, cache);
@@ -143,6 +162,7 @@ BENCHMARK(BM_Tracking)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_NewtonRoot)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PerAirspeed)->Arg(10)->Arg(20)->Arg(40)->Arg(80)->Arg(160)->Arg(320)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_WholeCase)->Arg(10)->Arg(20)->Arg(40)->Arg(80)->Arg(160)->Arg(320)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_CaseSensitivities)->Arg(0)->Arg(6)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperStudies)->Arg(1)->Arg(2)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_Study100x200)->Arg(2)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
 

@@ -33,6 +33,9 @@ std::vector<std::string> default_columns(const io::OutcomeTable& t,
             "max_required_mode"};
   else if (t.name == "events")
     more = {"mode", "kind", "occurrence", "tas", "eas", "mach", "frequency"};
+  else if (t.name == "sensitivities")
+    more = {"mode", "quantity", "event_tas", "parameter", "derivative", "normalised",
+            "sensitivity_status"};
   else
     return {};  // design tables: every column
   out.insert(out.end(), more.begin(), more.end());

@@ -84,7 +84,7 @@ OutcomeTable read_table(const h5::Group& g, const std::string& name) {
 }  // namespace outcome_h5_impl
 
 bool is_computed_table(const std::string& name) {
-  return name == "modes" || name == "cases" || name == "events";
+  return name == "modes" || name == "cases" || name == "events" || name == "sensitivities";
 }
 
 void write_outcome_group(const h5::Group& study, const std::vector<OutcomeTable>& tables) {

@@ -469,6 +469,47 @@ OutcomeTable events_table(const ResultFile& file) {
   return b.finish(fallback_units(file));
 }
 
+/// analysis.sensitivities (docs/SENSITIVITIES.md): one row per case, event quantity and
+/// parameter; the derivative's units depend on the row (derivative_units). Only in files whose
+/// cases hold sensitivities.
+OutcomeTable sensitivities_table(const ResultFile& file) {
+  auto d = case_declarations(file);
+  for (Declared x : std::vector<Declared>{{"mode", Kind::Text, Unit::None},
+                                          {"quantity", Kind::Text, Unit::None},
+                                          {"event_tas", Kind::Number, Unit::Velocity},
+                                          {"quantity_value", Kind::Number, Unit::None},
+                                          {"quantity_units", Kind::Text, Unit::None},
+                                          {"parameter", Kind::Text, Unit::None},
+                                          {"parameter_value", Kind::Number, Unit::None},
+                                          {"parameter_units", Kind::Text, Unit::None},
+                                          {"derivative", Kind::Number, Unit::None},
+                                          {"derivative_units", Kind::Text, Unit::None},
+                                          {"normalised", Kind::Number, Unit::One},
+                                          {"sensitivity_status", Kind::Text, Unit::None}})
+    d.push_back(x);
+  TableBuilder b("sensitivities", d);
+  for (const ResultCase* c : by_index(file)) {
+    const std::string v = unit_names(c->result.units).velocity;
+    for (const auto& x : c->result.sensitivities) {
+      put_case(b, file, *c);
+      b.put(x.mode);
+      b.put(x.quantity);
+      b.put(x.event_velocity);
+      b.put(x.quantity_value);
+      const std::string y_units = stability::sensitivity_quantity_units(x.quantity, v);
+      b.put(y_units);
+      b.put(x.parameter);
+      b.put(x.parameter_value);
+      b.put(x.parameter_units);
+      b.put(x.derivative);
+      b.put(y_units + " per " + (x.parameter_units.empty() ? "config unit" : x.parameter_units));
+      b.put(x.normalised);
+      b.put(x.status);
+    }
+  }
+  return b.finish(fallback_units(file));
+}
+
 }  // namespace outcome_rows
 
 // ------------------------------------------------------------------ public: tables and outcomes
@@ -498,7 +539,12 @@ double equivalent_airspeed(double tas, double density, UnitSystem units) {
 
 std::vector<OutcomeTable> outcome_tables(const ResultFile& file) {
   using namespace outcome_rows;
-  return {modes_table(file), cases_table(file), events_table(file)};
+  std::vector<OutcomeTable> tables = {modes_table(file), cases_table(file), events_table(file)};
+  const bool sensitivities = std::any_of(file.cases.begin(), file.cases.end(), [](const ResultCase& c) {
+    return !c.result.sensitivities.empty();
+  });
+  if (sensitivities) tables.push_back(sensitivities_table(file));
+  return tables;
 }
 
 std::vector<std::string> mode_outcome_columns() {

@@ -232,10 +232,6 @@ h5::Table min_damping_table(const std::vector<stability::MinDamping>& rows) {
           Column::of_doubles("required_structural_damping", required)};
 }
 
-std::string quantity_units(const std::string& quantity, const std::string& velocity_units) {
-  return quantity == "least_damping" || quantity == "required_structural_damping" ? "1"
-                                                                                   : velocity_units;
-}
 
 /// analysis.sensitivities (MODEL.md §7): one row per event quantity and parameter.
 h5::Table sensitivities_table(const std::vector<stability::Sensitivity>& rows,
@@ -254,7 +250,7 @@ h5::Table sensitivities_table(const std::vector<stability::Sensitivity>& rows,
     step.push_back(x.step);
     at.push_back(x.event_velocity);
     y.push_back(x.quantity_value);
-    y_units.push_back(quantity_units(x.quantity, velocity_units));
+    y_units.push_back(stability::sensitivity_quantity_units(x.quantity, velocity_units));
     d_units.push_back(y_units.back() + " per " +
                       (x.parameter_units.empty() ? "config unit" : x.parameter_units));
   }

@@ -23,4 +23,8 @@ CrossingKind crossing_kind_from_string(const std::string& s) {
 
 const char* to_string(CaseStatus s) { return s == CaseStatus::Ok ? "ok" : "failed"; }
 
+std::string sensitivity_quantity_units(const std::string& quantity, const std::string& velocity_units) {
+  return quantity == "least_damping" || quantity == "required_structural_damping" ? "1" : velocity_units;
+}
+
 }  // namespace ccflutter::stability

@@ -53,6 +53,9 @@ struct Sensitivity {
   std::string status;           ///< ok, or why the derivative is fixed or undefined (MODEL.md §7)
 };
 
+/// Units of a sensitivity's quantity: "1" for damping ratios, the velocity units for speeds.
+std::string sensitivity_quantity_units(const std::string& quantity, const std::string& velocity_units);
+
 /// How the root locus of a case was computed (`run -v`, the benchmarks; not results).
 struct SolverCounts {
   int knots = 0;              ///< continuation knots over the airspeed range
