@@ -233,7 +233,7 @@ h5::Table min_damping_table(const std::vector<stability::MinDamping>& rows) {
 }
 
 
-/// analysis.sensitivities (MODEL.md §7): one row per event quantity and parameter.
+/// analysis.sensitivities (SENSITIVITIES.md): one row per event quantity and parameter.
 h5::Table sensitivities_table(const std::vector<stability::Sensitivity>& rows,
                               const std::string& velocity_units) {
   std::vector<std::string> parameter, quantity, mode, status, parameter_units, y_units, d_units;

@@ -44,7 +44,7 @@ json crossings_json(const ResultCase& c) {
   return out;
 }
 
-/// analysis.sensitivities (MODEL.md §7); NaN (undefined: see status) is written as null.
+/// analysis.sensitivities (SENSITIVITIES.md); NaN (undefined: see status) is written as null.
 json sensitivities_json(const stability::CaseResult& r) {
   json out = json::array();
   for (const auto& x : r.sensitivities)

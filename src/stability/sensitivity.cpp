@@ -261,7 +261,7 @@ std::vector<std::shared_ptr<const StructuralCase>> stencil_structures(
 
 namespace sensitivity_detail {
 
-// Row statuses (MODEL.md §7).
+// Row statuses (SENSITIVITIES.md).
 constexpr const char* kOk = "ok";
 constexpr const char* kSweepEnd = "sweep_end";          // fixed at an end of the sweep: 0
 constexpr const char* kRealRoot = "real_root";          // zeta = +-1 on a real root: 0

@@ -612,7 +612,7 @@ void check_case(const Value& tree, const stability::CaseDefinition& c, Diagnosti
   }
 }
 
-// ---- analysis.sensitivities (MODEL.md §7) ---------------------------------------------------
+// ---- analysis.sensitivities (SENSITIVITIES.md) ---------------------------------------------------
 
 /// Units of the parameters users differentiate most, as written in configs (CONFIG.md: angles in
 /// degrees, the rest in the units of `units`); "" for a key not listed.
@@ -639,7 +639,7 @@ std::string parameter_units(const std::string& key, UnitSystem u) {
   return it == units.end() ? "" : it->second;
 }
 
-/// Relative finite-difference steps of the assembled system (MODEL.md §7): parameters that
+/// Relative finite-difference steps of the assembled system (SENSITIVITIES.md): parameters that
 /// change the structure move the modes by Nelson's method from assembled K and M, whose
 /// difference loses about 1e4 eps / h to cancellation; the others enter the aerodynamics only.
 constexpr double kStructuralStep = 1e-4;

@@ -1,4 +1,4 @@
-// Sensitivities (MODEL.md §7, stability/sensitivity.hpp): the pieces on problems with known
+// Sensitivities (SENSITIVITIES.md, stability/sensitivity.hpp): the pieces on problems with known
 // answers, and every derivative kind against central finite differences of whole analyses (the
 // modes recomputed) on the baseline aircraft with high blowing and on the Goland wing.
 #include <catch2/catch.hpp>
@@ -298,4 +298,45 @@ TEST_CASE("Goland wing: derivatives to EI and GJ equal finite differences of who
   check_agreement(all);
   CHECK(std::any_of(all.begin(), all.end(), [](const Agreement& a) { return a.quantity == "flutter_onset"; }));
   CHECK(std::any_of(all.begin(), all.end(), [](const Agreement& a) { return a.quantity == "required_structural_damping"; }));
+}
+
+TEST_CASE("analysis.sensitivities: bad entries are located input errors", "[sensitivity]") {
+  const auto problems = [](const std::string& list) {
+    study::Value tree = config_tree("goland");
+    study::set_path(tree, "analysis.sensitivities", study::parse_yaml(list, "test.yaml"));
+    std::string out;
+    try {
+      (void)study::parse_case_config(tree, cache());
+    } catch (const InputError& e) {
+      for (const auto& d : e.diagnostics()) out += d.key_path + ": " + d.message + "\n";
+    }
+    return out;
+  };
+  using Catch::Matchers::Contains;
+  CHECK_THAT(problems("[wing.EI, wing.EI]"), Contains("analysis.sensitivities[1]") && Contains("listed twice"));
+  CHECK_THAT(problems("[wing.elements]"), Contains("not a continuous physical parameter"));
+  CHECK_THAT(problems("[tail.area]"), Contains("not set in this case"));
+  CHECK_THAT(problems("wing.EI"), Contains("must be a list"));
+  CHECK_THAT(problems("[aero.model]"), Contains("not a number"));
+  CHECK(problems("[wing.EI, wing.GJ]").empty());
+}
+
+TEST_CASE("a parameter at a bound gets a forward stencil", "[sensitivity]") {
+  study::Value tree = config_tree("goland");
+  study::set_path(tree, "wing.structural_damping", study::Value::number(0.0));
+  const auto c = definition(tree, {"wing.structural_damping"});
+  REQUIRE(c.sensitivities.size() == 1);
+  const auto& p = c.sensitivities.front();
+  CHECK(p.stencil.size() == 3);  // theta, theta + h, theta + 2h: theta - h < 0 is not a valid config
+  CHECK(p.step > 0);
+  // The flutter speed moves with zeta_s (g = zeta + zeta_s): more damping, later flutter.
+  const auto r = stability::analyse_case(c);
+  REQUIRE(r.status == stability::CaseStatus::Ok);
+  bool onset = false;
+  for (const auto& s : r.sensitivities)
+    if (s.quantity == "flutter_onset" && s.status == "ok") {
+      onset = true;
+      CHECK(s.derivative > 0);
+    }
+  CHECK(onset);
 }

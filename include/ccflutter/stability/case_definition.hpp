@@ -63,7 +63,7 @@ struct TrackingOptions {
 
 struct CaseDefinition;
 
-/// One parameter of `analysis.sensitivities` (MODEL.md §7): the case at the points of a
+/// One parameter of `analysis.sensitivities` (SENSITIVITIES.md): the case at the points of a
 /// finite-difference stencil in the parameter, built by the study layer from the config with the
 /// parameter changed. dX/dtheta = sum_k weight_k X(point_k) for any X of the assembled modal system.
 struct SensitivityParameter {

@@ -38,7 +38,7 @@ struct MinDamping {
 };
 
 /// The derivative of one event quantity with respect to one parameter of
-/// `analysis.sensitivities` (MODEL.md §7; stability/sensitivity.hpp).
+/// `analysis.sensitivities` (SENSITIVITIES.md; stability/sensitivity.hpp).
 struct Sensitivity {
   std::string parameter;        ///< config key path
   std::string parameter_units;  ///< as written in configs ("" when not known)
@@ -50,7 +50,7 @@ struct Sensitivity {
   double quantity_value;        ///< y [ft/s or m/s for speeds, 1 for damping ratios]
   double derivative;            ///< dy/dtheta [y units per config unit]; NaN when not defined
   double normalised;            ///< theta/y dy/dtheta [1]; NaN where theta or y is 0
-  std::string status;           ///< ok, or why the derivative is fixed or undefined (MODEL.md §7)
+  std::string status;           ///< ok, or why the derivative is fixed or undefined (SENSITIVITIES.md)
 };
 
 /// Units of a sensitivity's quantity: "1" for damping ratios, the velocity units for speeds.

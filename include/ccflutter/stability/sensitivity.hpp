@@ -1,5 +1,5 @@
 #pragma once
-// Sensitivities of a case's events to its parameters (MODEL.md §7): the derivative of every
+// Sensitivities of a case's events to its parameters (SENSITIVITIES.md): the derivative of every
 // crossing speed, each mode's least damping (value and location) and its required structural
 // damping with respect to each parameter of `analysis.sensitivities`, from the eigenvalue
 // derivatives of the tracked roots, never by rerunning the analysis.
