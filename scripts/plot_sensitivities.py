@@ -120,7 +120,7 @@ def draw(path, case_id, groups):
         ax.axis("off")
     fig.suptitle(f"case {case_id}: sensitivities (red: the quantity falls as the parameter grows)",
                  fontsize=10)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 0.97))
     tmp = path.with_suffix(".tmp.png")
     fig.savefig(tmp, dpi=110)
     plt.close(fig)

@@ -564,8 +564,12 @@ class Engine {
       plus = up.root;
       minus = down.root;
       if (repeated(plus) || repeated(minus)) return with_status(kRepeated);
-      if (!plus.converged || !minus.converged || up.on_edge || down.on_edge) break;
-      zeta_vv = (up.zeta_v - down.zeta_v) / (2 * d);
+      if (!plus.converged || !minus.converged) break;
+      // Next to a grid line (no T_V step fits at v +- d): the second difference of zeta, enough
+      // for the Newton steps towards a corner of the piece.
+      zeta_vv = up.on_edge || down.on_edge
+                    ? (damping_ratio(plus.p) - 2 * L.zeta + damping_ratio(minus.p)) / (d * d)
+                    : (up.zeta_v - down.zeta_v) / (2 * d);
       // Concave here, or this piece's minimum beyond its edge: the least damping of the piece is
       // at its edge downhill, a corner of the damping curve on a table grid line.
       const double dv = zeta_vv > 0 ? -L.zeta_v / zeta_vv : (L.zeta_v > 0 ? -d : d);

@@ -279,6 +279,13 @@ TEST_CASE("baseline aircraft, high blowing: every derivative equals finite diffe
   }
   report(all);
   check_agreement(all);
+  // The worked example (docs/SENSITIVITIES.md) has every 1B row it quotes.
+  for (const auto& s : r.sensitivities)
+    if (s.mode == "1B" && (s.quantity == "flutter_recovery" || s.quantity == "least_damping" ||
+                           s.quantity == "required_structural_damping")) {
+      INFO(s.parameter << " -> " << s.quantity);
+      CHECK(s.status == "ok");
+    }
   // Every derivative kind is checked: crossings, least damping and where, required damping.
   for (const char* q : {"flutter_recovery", "flutter_onset", "divergence_recovery", "least_damping",
                         "least_damping_velocity", "required_structural_damping"})
