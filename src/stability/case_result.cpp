@@ -28,4 +28,8 @@ double CrossingMode::participation(int i) const {
 
 const char* to_string(CaseStatus s) { return s == CaseStatus::Ok ? "ok" : "failed"; }
 
+std::string sensitivity_quantity_units(const std::string& quantity, const std::string& velocity_units) {
+  return quantity == "least_damping" || quantity == "required_structural_damping" ? "1" : velocity_units;
+}
+
 }  // namespace ccflutter::stability

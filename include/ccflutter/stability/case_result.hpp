@@ -62,6 +62,25 @@ struct CrossingMode {
   double participation(int i) const;
 };
 
+/// The derivative of one event quantity with respect to one parameter of
+/// `analysis.sensitivities` (SENSITIVITIES.md; stability/sensitivity.hpp).
+struct Sensitivity {
+  std::string parameter;        ///< config key path
+  std::string parameter_units;  ///< as written in configs ("" when not known)
+  double parameter_value;       ///< theta [config units]
+  double step;                  ///< finite-difference step of the assembled system in theta
+  std::string quantity;         ///< crossing kind, least_damping, least_damping_velocity, required_structural_damping
+  std::string mode;             ///< tracked mode label
+  double event_velocity;        ///< airspeed of the event [ft/s or m/s]
+  double quantity_value;        ///< y [ft/s or m/s for speeds, 1 for damping ratios]
+  double derivative;            ///< dy/dtheta [y units per config unit]; NaN when not defined
+  double normalised;            ///< theta/y dy/dtheta [1]; NaN where theta or y is 0
+  std::string status;           ///< ok, or why the derivative is fixed or undefined (SENSITIVITIES.md)
+};
+
+/// Units of a sensitivity's quantity: "1" for damping ratios, the velocity units for speeds.
+std::string sensitivity_quantity_units(const std::string& quantity, const std::string& velocity_units);
+
 /// How the root locus of a case was computed (`run -v`, the benchmarks; not results).
 struct SolverCounts {
   int knots = 0;              ///< continuation knots over the airspeed range
@@ -94,6 +113,7 @@ struct CaseResult {
   std::vector<MinDamping> min_damping;  ///< one per tracked mode
   std::vector<CrossingMode> crossing_modes;  ///< the mode at each crossing (one per crossing)
   std::vector<std::string> notes;       ///< what the run did that a reader must know
+  std::vector<Sensitivity> sensitivities;  ///< analysis.sensitivities (empty when none asked)
   SolverCounts solver;                  ///< how the roots were computed
 };
 
