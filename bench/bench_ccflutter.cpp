@@ -3,11 +3,14 @@
 #include <benchmark/benchmark.h>
 
 #include <atomic>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <map>
 
+#include "ccflutter/io/result_file.hpp"
 #include "ccflutter/stability/analysis.hpp"
+#include "ccflutter/stability/crossings.hpp"
 #include "ccflutter/stability/root_locus.hpp"
 #include "ccflutter/study/loader.hpp"
 #include "ccflutter/study/runner.hpp"
@@ -77,6 +80,13 @@ void BM_NewtonRoot(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(stability::newton_root(form, root.p, root.z));
 }
 
+void BM_RationalForm(benchmark::State& state) {
+  // The n x n rational form T(p; V) at one airspeed (modal system, residues, deflation).
+  const auto p = prepare(20, 2, stability::SolverKind::Reduced);
+  const stability::AirspeedFamily family(*p.model);
+  for (auto _ : state) benchmark::DoNotOptimize(family.form(302.0));
+}
+
 void BM_PerAirspeed(benchmark::State& state) {
   // The tracked root locus alone (no crossings), 2000 airspeeds.
   const auto p = prepare(static_cast<int>(state.range(0)), 2000, stability::SolverKind::Reduced);
@@ -93,6 +103,86 @@ void BM_WholeCase(benchmark::State& state) {
   state.counters["us_per_airspeed"] = benchmark::Counter(
       2000.0 * state.iterations(), benchmark::Counter::kIsRate | benchmark::Counter::kInvert,
       benchmark::Counter::kIs1000);
+}
+
+void BM_Case95(benchmark::State& state) {
+  // The issue-14 case: baseline aircraft, high blowing, 95 airspeeds 60-1000 ft/s, 20 elements,
+  // every event refined (analyse_case: structure, modes, root locus, crossings, minima).
+  const auto c = baseline(20, 95, stability::SolverKind::Reduced);
+  for (auto _ : state) benchmark::DoNotOptimize(stability::analyse_case(c));
+}
+
+/// [ms] CPU time of this thread (the stage figures: other processes on the machine do not count).
+double thread_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+}
+
+void BM_CaseStages(benchmark::State& state) {
+  // What each stage of the issue-14 case costs (thread CPU ms per case, counters): structure and
+  // modes; the start at the first airspeed (density continuation, first knot, the one eigen solve
+  // there); the airspeed continuation (knots); the roots at the output airspeeds; event
+  // refinement (crossings, minima, splits); writing the one-case result file. The counts of the
+  // eigen path (eigen solves, steps the continuation could not take by Newton, points still
+  // ambiguous at the minimum step) are per case.
+  const int airspeeds = static_cast<int>(state.range(0));
+  const auto c = baseline(20, airspeeds, stability::SolverKind::Reduced);
+  const auto& v = c.flight.velocities;
+  const auto file = std::filesystem::temp_directory_path() / "ccflutter_bench_stages.h5";
+  double t_structure = 0, t_start = 0, t_continuation = 0, t_outputs = 0, t_events = 0, t_write = 0;
+  double eigen_solves = 0, eigen_steps = 0, ambiguous = 0, knots = 0;
+  for (auto _ : state) {
+    double t0 = thread_ms();
+    auto structure = std::make_shared<const stability::StructuralCase>(stability::build_structure(c));
+    const stability::AeroelasticModel model(c, structure);
+    double t1 = thread_ms();
+    t_structure += t1 - t0;
+    { const stability::RootLocus start(model, {v.front()}); benchmark::DoNotOptimize(start.knots()); }
+    double t2 = thread_ms();
+    t_start += t2 - t1;
+    { const stability::RootLocus ends(model, {v.front(), v.back()}); benchmark::DoNotOptimize(ends.knots()); }
+    double t3 = thread_ms();
+    t_continuation += (t3 - t2) - (t2 - t1);
+    const stability::RootLocus locus(model, v);
+    double t4 = thread_ms();
+    t_outputs += (t4 - t3) - (t3 - t2);
+    const auto events = stability::find_events(locus, c.structural_damping, c.flight.speed_of_sound);
+    benchmark::DoNotOptimize(events.crossings);
+    double t5 = thread_ms();
+    t_events += t5 - t4;
+    state.PauseTiming();
+    const auto result = stability::analyse_case(c, structure);  // the result the runner writes
+    state.ResumeTiming();
+    double t6 = thread_ms();
+    io::ResultFile out;
+    out.study_name = "bench_stages";
+    io::ResultCase rc;
+    rc.id = "case";
+    rc.key = "bench";
+    rc.result = result;
+    out.cases.push_back(std::move(rc));
+    io::write_result_file(file.string(), out);
+    t_write += thread_ms() - t6;
+    const auto counts = locus.counts();
+    eigen_solves += counts.eigen_solves;
+    eigen_steps += counts.eigen_steps;
+    knots += static_cast<double>(locus.knots().size());
+    for (const auto& s : locus.states())
+      for (int f : s.flagged) ambiguous += f;
+  }
+  const auto per_case = [&](double x) { return benchmark::Counter(x, benchmark::Counter::kAvgIterations); };
+  state.counters["ms_structure"] = per_case(t_structure);
+  state.counters["ms_start"] = per_case(t_start);
+  state.counters["ms_continuation"] = per_case(t_continuation);
+  state.counters["ms_outputs"] = per_case(t_outputs);
+  state.counters["ms_events"] = per_case(t_events);
+  state.counters["ms_write"] = per_case(t_write);
+  state.counters["knots"] = per_case(knots);
+  state.counters["eigen_solves"] = per_case(eigen_solves);
+  state.counters["eigen_steps"] = per_case(eigen_steps);
+  state.counters["ambiguous"] = per_case(ambiguous);
+  std::filesystem::remove(file);
 }
 
 double run_study_seconds(const std::string& path, int threads) {
@@ -141,8 +231,11 @@ BENCHMARK(BM_StateMatrixAssembly)->Arg(10)->Arg(20)->Arg(40)->Arg(80)->Arg(160)-
 BENCHMARK(BM_EigenSolve)->Args({20, 0})->Args({320, 0})->Args({10, 1})->Args({20, 1})->Args({40, 1})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Tracking)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_NewtonRoot)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RationalForm)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PerAirspeed)->Arg(10)->Arg(20)->Arg(40)->Arg(80)->Arg(160)->Arg(320)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_WholeCase)->Arg(10)->Arg(20)->Arg(40)->Arg(80)->Arg(160)->Arg(320)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Case95)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CaseStages)->Arg(95)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperStudies)->Arg(1)->Arg(2)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_Study100x200)->Arg(2)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -27,20 +28,12 @@ AeroelasticModel::AeroelasticModel(CaseDefinition definition,
   // Gamma_ab = sum_e l_e S_e(a,:)^T S_e(b,:): the strip integrals of the modal kinematics, so that
   // strips with equal aerodynamics assemble in O(1) per airspeed, whatever the mesh.
   const int n = modes();
+  gamma_ = Eigen::MatrixXd::Zero(n * n, 9);
   for (int a = 0; a < 3; ++a)
     for (int b = 0; b < 3; ++b) {
-      gamma_[a][b] = Eigen::MatrixXd::Zero(n, n);
-      for (const auto& st : strips_)
-        gamma_[a][b].noalias() += st.weight * st.shape.row(a).transpose() * st.shape.row(b);
+      Eigen::Map<Eigen::MatrixXd> g(gamma_.col(3 * a + b).data(), n, n);
+      for (const auto& st : strips_) g.noalias() += st.weight * st.shape.row(a).transpose() * st.shape.row(b);
     }
-}
-
-Eigen::MatrixXd AeroelasticModel::strip_integral(const Eigen::Matrix3d& P) const {
-  Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(modes(), modes());
-  for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b)
-      if (P(a, b) != 0.0) sum.noalias() += P(a, b) * gamma_[a][b];
-  return sum;
 }
 
 Eigen::VectorXd AeroelasticModel::natural_frequencies() const {
@@ -115,9 +108,11 @@ void AeroelasticModel::aggregate_states(const std::vector<aero::StripAero>& stri
   s.A = Eigen::MatrixXd::Zero(poles * n, poles * n);
   s.G1 = Eigen::MatrixXd::Zero(poles * n, n);
   s.G2 = Eigen::MatrixXd::Zero(poles * n, n);
+  s.block_poles.resize(poles);
   for (int j = 0; j < poles; ++j) {
     s.F.middleCols(j * n, n).setIdentity();
     s.A.block(j * n, j * n, n, n).diagonal().setConstant(strips.front().A(j, j));
+    s.block_poles[j] = strips.front().A(j, j);
   }
   for (std::size_t e = 0; e < strips_.size(); ++e) {
     const auto& st = strips_[e];
@@ -133,25 +128,46 @@ void AeroelasticModel::aggregate_states(const std::vector<aero::StripAero>& stri
 }
 
 // Every strip with the same aerodynamics (the same section model per unit length): the strip sums
-// of Eq. 14-15 become sum_ab P(a,b) Gamma_ab with 3 x 3 coefficient matrices P, and the
-// aggregated states of aggregate_states() follow the same way.
-void AeroelasticModel::assemble_uniform(const aero::StripAero& a, ModalSystem& s) const {
+// of Eq. 14-15 become sum_ab P(a,b) Gamma_ab with 3 x 3 coefficient matrices P (one column of
+// coefficients per matrix wanted, all in one product with the stacked Gamma), and the aggregated
+// states of aggregate_states() follow the same way.
+void AeroelasticModel::assemble_uniform(const aero::StripAero& a, ModalSystem& s, bool state_blocks) const {
   const int n = modes();
   const int poles = static_cast<int>(a.A.rows());
   const Eigen::Matrix<double, 3, 2> sel = work_selection();
-  s.K -= strip_integral(sel * a.Dr);
-  s.C -= strip_integral(sel * a.Dv);
-  s.M -= strip_integral(sel * a.Da);
-  s.F = Eigen::MatrixXd::Zero(n, poles * n);
-  s.A = Eigen::MatrixXd::Zero(poles * n, poles * n);
+  // Coefficients: Ka, Ca, apparent mass, then per pole the inputs from z and from z'.
+  Eigen::MatrixXd P(9, 3 + 2 * poles);
+  const auto put = [&](int column, const Eigen::Matrix3d& m) {
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) P(3 * i + k, column) = m(i, k);
+  };
+  put(0, sel * a.Dr);
+  put(1, sel * a.Dv);
+  put(2, sel * a.Da);
+  for (int j = 0; j < poles; ++j) {
+    const Eigen::Vector3d force = sel * a.C.col(j);
+    put(3 + j, force * a.Br.row(j));
+    put(3 + poles + j, force * a.Bv.row(j));
+  }
+  const Eigen::MatrixXd integrals = gamma_ * P;  // n^2 x (3 + 2 poles)
+  const auto matrix = [&](int column) { return Eigen::Map<const Eigen::MatrixXd>(integrals.col(column).data(), n, n); };
+  s.K -= matrix(0);
+  s.C -= matrix(1);
+  s.M -= matrix(2);
   s.G1.resize(poles * n, n);
   s.G2.resize(poles * n, n);
+  s.block_poles.resize(poles);
+  for (int j = 0; j < poles; ++j) {
+    s.block_poles[j] = a.A(j, j);
+    s.G1.middleRows(j * n, n) = matrix(3 + j);
+    s.G2.middleRows(j * n, n) = matrix(3 + poles + j);
+  }
+  if (!state_blocks) return;
+  s.F = Eigen::MatrixXd::Zero(n, poles * n);
+  s.A = Eigen::MatrixXd::Zero(poles * n, poles * n);
   for (int j = 0; j < poles; ++j) {
     s.F.middleCols(j * n, n).setIdentity();
     s.A.block(j * n, j * n, n, n).diagonal().setConstant(a.A(j, j));
-    const Eigen::Vector3d force = sel * a.C.col(j);
-    s.G1.middleRows(j * n, n) = strip_integral(force * a.Br.row(j));
-    s.G2.middleRows(j * n, n) = strip_integral(force * a.Bv.row(j));
   }
 }
 
@@ -161,7 +177,7 @@ bool AeroelasticModel::uniform_span() const {
          std::all_of(f.begin(), f.end(), [&](double x) { return x == f.front(); });
 }
 
-ModalSystem AeroelasticModel::modal_system(double velocity, double density_factor) const {
+ModalSystem AeroelasticModel::modal_system(double velocity, double density_factor, bool state_blocks) const {
   const CaseDefinition& c = definition_;
   const int n = modes();
   const bool section = c.support == Support::Section;
@@ -217,7 +233,7 @@ ModalSystem AeroelasticModel::modal_system(double velocity, double density_facto
   }
 
   if (one_model && strip_models.front().A.isDiagonal(0.0)) {
-    assemble_uniform(strip_models.front(), s);
+    assemble_uniform(strip_models.front(), s, state_blocks);
   } else {
     if (one_model) {  // (not reached with the models of aero/: their A is diagonal)
       strip_models.assign(strips_.size(), strip_models.front());
@@ -237,6 +253,8 @@ ModalSystem AeroelasticModel::modal_system(double velocity, double density_facto
 }
 
 Eigen::MatrixXd AeroelasticModel::state_matrix(const ModalSystem& s) {
+  if (!s.block_poles.empty() && s.A.rows() == 0)
+    throw std::logic_error("state_matrix: the modal system was built without its state blocks");
   const int n = s.modes(), m = s.states();
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * n + m, 2 * n + m);
   const Eigen::PartialPivLU<Eigen::MatrixXd> lu(s.M);

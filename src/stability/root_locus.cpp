@@ -27,7 +27,7 @@ AirspeedFamily::AirspeedFamily(const AeroelasticModel& model)
     : model_(model), neutral_(neutral_subspace(model)) {}
 
 RationalForm AirspeedFamily::form(double velocity) const {
-  return rational_form(model_.modal_system(velocity), neutral_, velocity);
+  return rational_form(model_.modal_system(velocity, 1.0, false), neutral_, velocity);
 }
 
 RootSet AirspeedFamily::roots(double velocity, const RationalForm& form) const {
@@ -38,7 +38,7 @@ DensityFamily::DensityFamily(const AeroelasticModel& model, double velocity)
     : model_(model), neutral_(neutral_subspace(model)), velocity_(velocity) {}
 
 RationalForm DensityFamily::form(double s) const {
-  return rational_form(model_.modal_system(velocity_, s * s), neutral_, velocity_);
+  return rational_form(model_.modal_system(velocity_, s * s, false), neutral_, velocity_);
 }
 
 RootSet DensityFamily::roots(double s, const RationalForm& form) const {
@@ -91,8 +91,24 @@ RootLocus::RootLocus(const AeroelasticModel& model, std::vector<double> velociti
   o.eigen_every_step = model.definition().solver == SolverKind::Full;
   continuation_ = std::make_unique<Continuation>(family_, o, model.definition().tracking);
   knots_ = continuation_->run(std::move(start));
-  start_roots_ = family_.roots(v0, family_.form(v0));
-  ++start_counts_.eigen_solves;
+  // Real positive roots at the sweep start (untracked unstable roots are among them): the
+  // eigenvalues of one eigen solve; the vector of each from the null space of the form there.
+  {
+    const ModalSystem system = model.modal_system(v0);
+    ++start_counts_.eigen_solves;
+    const RationalForm form = family_.form(v0);
+    for (Complex p : state_eigenvalues(system, v0, neutral_)) {
+      if (!(is_real_root(p) && p.real() > 0)) continue;
+      Eigen::MatrixXcd T;
+      form.evaluate(Complex(p.real(), 0.0), T);
+      const Eigen::JacobiSVD<Eigen::MatrixXd> svd(T.real(), Eigen::ComputeFullV);
+      Candidate c;
+      c.p = p.real();
+      c.z = svd.matrixV().col(T.cols() - 1).cast<Complex>();
+      c.residual = rational_residual(form, c.p, c.z);
+      start_roots_.candidates.push_back(std::move(c));
+    }
+  }
 
   // The output airspeeds: each from its knot interval (never part of the continuation).
   for (double v : velocities_) {

@@ -129,6 +129,20 @@ RootSet solve_roots(const ModalSystem& system, double velocity,
   return out;
 }
 
+std::vector<Complex> state_eigenvalues(const ModalSystem& system, double velocity,
+                                       const std::optional<NeutralSubspace>& neutral) {
+  const MatrixXd A = AeroelasticModel::state_matrix(system);
+  check_finite(A, velocity);
+  const int n = system.modes();
+  const MatrixXd B = neutral ? deflate(A, n, velocity, *neutral).B.bottomRightCorner(A.rows() - 2, A.rows() - 2).eval() : A;
+  Eigen::EigenSolver<MatrixXd> es(B, false);
+  check_eigenvalues(es, velocity);
+  std::vector<Complex> out;
+  for (Eigen::Index k = 0; k < es.eigenvalues().size(); ++k)
+    if (es.eigenvalues()(k).imag() >= 0) out.push_back(es.eigenvalues()(k));
+  return out;
+}
+
 // ------------------------------------------------------------------ the rational form
 
 bool RationalForm::finite() const {
@@ -140,24 +154,45 @@ bool RationalForm::finite() const {
 
 RationalForm rational_form(const ModalSystem& s, const std::optional<NeutralSubspace>& neutral,
                            double velocity) {
-  if (!s.A.isDiagonal(0.0))
-    throw NumericalError("the aerodynamic state matrix is not diagonal (no rational form)");
   const int n = s.modes();
   // Group the states by pole: R1_j = sum F[:,k] G1[k,:], R2_j = sum F[:,k] G2[k,:] over the states
   // k at lambda_j, so that T(p) = p^2 M + p C + K - sum_j (R1_j + p R2_j) / (p - lambda_j).
   std::vector<double> poles;
   std::vector<MatrixXd> R1, R2;
-  for (int k = 0; k < s.states(); ++k) {
-    const double pole = s.A(k, k);
+  const std::size_t expected = s.block_poles.empty() ? 8 : s.block_poles.size();
+  poles.reserve(expected);
+  R1.reserve(expected);
+  R2.reserve(expected);
+  const auto pole_index = [&](double pole) {
     const auto it = std::find(poles.begin(), poles.end(), pole);
-    const auto j = static_cast<std::size_t>(it - poles.begin());
-    if (it == poles.end()) {
-      poles.push_back(pole);
-      R1.push_back(MatrixXd::Zero(n, n));
-      R2.push_back(MatrixXd::Zero(n, n));
+    if (it != poles.end()) return static_cast<std::size_t>(it - poles.begin());
+    poles.push_back(pole);
+    R1.push_back(MatrixXd::Zero(n, n));
+    R2.push_back(MatrixXd::Zero(n, n));
+    return poles.size() - 1;
+  };
+  if (!s.block_poles.empty()) {
+    // Aggregated layout (F = [I ... I], A = diag(lambda_j I)): R_j are the blocks of G.
+    for (std::size_t b = 0; b < s.block_poles.size(); ++b) {
+      const auto rows = static_cast<Eigen::Index>(b) * n;
+      const auto it = std::find(poles.begin(), poles.end(), s.block_poles[b]);
+      if (it == poles.end()) {
+        poles.push_back(s.block_poles[b]);
+        R1.emplace_back(s.G1.middleRows(rows, n));
+        R2.emplace_back(s.G2.middleRows(rows, n));
+      } else {
+        R1[it - poles.begin()] += s.G1.middleRows(rows, n);
+        R2[it - poles.begin()] += s.G2.middleRows(rows, n);
+      }
     }
-    R1[j].noalias() += s.F.col(k) * s.G1.row(k);
-    R2[j].noalias() += s.F.col(k) * s.G2.row(k);
+  } else {
+    if (!s.A.isDiagonal(0.0))
+      throw NumericalError("the aerodynamic state matrix is not diagonal (no rational form)");
+    for (int k = 0; k < s.states(); ++k) {
+      const std::size_t j = pole_index(s.A(k, k));
+      R1[j].noalias() += s.F.col(k) * s.G1.row(k);
+      R2[j].noalias() += s.F.col(k) * s.G2.row(k);
+    }
   }
   RationalForm f;
   f.M = s.M;
@@ -178,9 +213,8 @@ RationalForm rational_form(const ModalSystem& s, const std::optional<NeutralSubs
     f.M.col(0).setZero();
     f.M.col(1).setZero();
     for (std::size_t j = 0; j < poles.size(); ++j) {
-      const VectorXd a = R2[j] * U, b = R2[j] * P;
-      R1[j].col(0) = a;
-      R1[j].col(1) = b;
+      R1[j].col(0).noalias() = R2[j] * U;
+      R1[j].col(1).noalias() = R2[j] * P;
       R2[j].col(0).setZero();
       R2[j].col(1).setZero();
     }
@@ -191,9 +225,11 @@ RationalForm rational_form(const ModalSystem& s, const std::optional<NeutralSubs
   }
   // (R1 + p R2) / (p - lambda) = R2 + (R1 + lambda R2) / (p - lambda).
   f.poles = poles;
+  f.Q.reserve(poles.size());
   for (std::size_t j = 0; j < poles.size(); ++j) {
     f.K -= R2[j];
-    f.Q.push_back(R1[j] + poles[j] * R2[j]);
+    R1[j] += poles[j] * R2[j];
+    f.Q.push_back(std::move(R1[j]));
   }
   if (!f.finite())
     throw NumericalError(fmt::format(
@@ -204,6 +240,9 @@ RationalForm rational_form(const ModalSystem& s, const std::optional<NeutralSubs
 }
 
 namespace {
+
+/// 1 / d without the library's complex division (d = p - lambda is finite and nonzero here).
+inline Complex inverse(Complex d) { return std::conj(d) / std::norm(d); }
 
 template <class Matrix>
 void add_scaled(Matrix& X, Complex a, const MatrixXd& R) {
@@ -219,7 +258,7 @@ void RationalForm::evaluate(Complex p, Matrix& T) const {
   add_scaled(T, p * p, M);
   add_scaled(T, p, C);
   T.real() += K;
-  for (std::size_t j = 0; j < poles.size(); ++j) add_scaled(T, -1.0 / (p - poles[j]), Q[j]);
+  for (std::size_t j = 0; j < poles.size(); ++j) add_scaled(T, -inverse(p - poles[j]), Q[j]);
 }
 
 template <class Matrix>
@@ -232,7 +271,7 @@ void RationalForm::evaluate(Complex p, Matrix& T, Matrix& dT) const {
   add_scaled(dT, 2.0 * p, M);
   dT.real() += C;
   for (std::size_t j = 0; j < poles.size(); ++j) {
-    const Complex c = 1.0 / (p - poles[j]);
+    const Complex c = inverse(p - poles[j]);
     add_scaled(T, -c, Q[j]);
     add_scaled(dT, c * c, Q[j]);
   }
@@ -244,7 +283,7 @@ void RationalForm::evaluate(Complex p, Matrix& T, Matrix& dT, Matrix& d2T) const
   d2T.setZero(modes(), modes());
   d2T.real() += 2.0 * M;
   for (std::size_t j = 0; j < poles.size(); ++j) {
-    const Complex c = 1.0 / (p - poles[j]);
+    const Complex c = inverse(p - poles[j]);
     add_scaled(d2T, -2.0 * c * c * c, Q[j]);
   }
 }
@@ -285,11 +324,20 @@ VectorXcd RationalForm::form_vector(Complex p, const VectorXcd& modal_vector) co
   return unit(change_of_variables(*this, p).partialPivLu().solve(modal_vector));
 }
 
-double rational_residual(const RationalForm& form, Complex p, const VectorXcd& z) {
-  MatrixXcd T;
+namespace {
+
+template <class Mat>
+double residual_with(const RationalForm& form, Complex p, const VectorXcd& z) {
+  Mat T;
   form.evaluate(p, T);
   const double denominator = T.norm() * z.norm();
   return denominator > 0 ? (T * z).norm() / denominator : 0.0;
+}
+
+}  // namespace
+
+double rational_residual(const RationalForm& form, Complex p, const VectorXcd& z) {
+  return form.modes() <= 8 ? residual_with<SmallMatrix>(form, p, z) : residual_with<MatrixXcd>(form, p, z);
 }
 
 // ------------------------------------------------------------------ Newton on T(p)
@@ -298,6 +346,135 @@ namespace {
 
 constexpr double kStepTolerance = 1e-13;
 constexpr double kResidualTolerance = 1e-14;
+
+/// T(p) and T'(p) of a form as sums of its real matrices M, C, K, Q_1, ..., Q_J with the complex
+/// coefficients p^2, p, 1, -1/(p - lambda_j) (derivatives 2p, 1, 0, 1/(p - lambda_j)^2), summed
+/// in separate real and imaginary parts (loops the compiler vectorises; no complex temporaries).
+class StackedForm {
+ public:
+  explicit StackedForm(const RationalForm& f)
+      : n_(f.modes()), size_(n_ * n_), poles_(f.poles), terms_(3 + f.poles.size()) {
+    stack_.resize(size_ * terms_);
+    const auto put = [&](std::size_t k, const MatrixXd& m) {
+      std::copy(m.data(), m.data() + size_, stack_.begin() + static_cast<std::ptrdiff_t>(k * size_));
+    };
+    put(0, f.M);
+    put(1, f.C);
+    put(2, f.K);
+    for (std::size_t j = 0; j < poles_.size(); ++j) put(3 + j, f.Q[j]);
+    sums_.resize(4 * size_);
+  }
+
+  template <class Mat>
+  void evaluate(Complex p, Mat& T, Mat& dT) {
+    std::fill(sums_.begin(), sums_.end(), 0.0);
+    double* tr = sums_.data();
+    double* ti = tr + size_;
+    double* dr = ti + size_;
+    double* di = dr + size_;
+    for (std::size_t k = 0; k < terms_; ++k) {
+      Complex c, dc;
+      if (k == 0) c = p * p, dc = 2.0 * p;
+      else if (k == 1) c = p, dc = 1.0;
+      else if (k == 2) c = 1.0, dc = 0.0;
+      else {
+        const Complex q = inverse(p - poles_[k - 3]);
+        c = -q;
+        dc = q * q;
+      }
+      const double a = c.real(), b = c.imag(), da = dc.real(), db = dc.imag();
+      const double* m = stack_.data() + k * size_;
+      for (std::size_t e = 0; e < size_; ++e) {
+        tr[e] += a * m[e];
+        ti[e] += b * m[e];
+        dr[e] += da * m[e];
+        di[e] += db * m[e];
+      }
+    }
+    T.resize(n_, n_);
+    dT.resize(n_, n_);
+    for (int k = 0; k < n_; ++k)
+      for (int i = 0; i < n_; ++i) {
+        const std::size_t e = static_cast<std::size_t>(i) + static_cast<std::size_t>(n_) * k;
+        T(i, k) = Complex(tr[e], ti[e]);
+        dT(i, k) = Complex(dr[e], di[e]);
+      }
+  }
+
+ private:
+  int n_;
+  std::size_t size_;
+  std::vector<double> poles_;
+  std::size_t terms_;
+  std::vector<double> stack_, sums_;
+};
+
+/// LU factors with partial pivoting of a small complex matrix, pivots chosen by |a|^2 (the
+/// same order as |a|, without a hypot per entry); solves with the matrix and its adjoint.
+template <class Mat, class Vec>
+class SmallLU {
+ public:
+  explicit SmallLU(const Mat& a) : lu_(a), perm_(a.rows()) {
+    const Eigen::Index n = a.rows();
+    for (Eigen::Index i = 0; i < n; ++i) perm_(i) = static_cast<int>(i);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      Eigen::Index pivot = k;
+      double best = std::norm(lu_(k, k));
+      for (Eigen::Index i = k + 1; i < n; ++i)
+        if (std::norm(lu_(i, k)) > best) best = std::norm(lu_(pivot = i, k));
+      if (pivot != k) {
+        lu_.row(k).swap(lu_.row(pivot));
+        std::swap(perm_(k), perm_(pivot));
+      }
+      const Complex pivot_inverse = 1.0 / lu_(k, k);  // inf/NaN on a zero pivot: the solves say so
+      for (Eigen::Index i = k + 1; i < n; ++i) {
+        const Complex l = lu_(i, k) * pivot_inverse;
+        lu_(i, k) = l;
+        for (Eigen::Index j = k + 1; j < n; ++j) lu_(i, j) -= l * lu_(k, j);
+      }
+    }
+  }
+
+  /// x with A x = b.
+  Vec solve(const Vec& b) const {
+    const Eigen::Index n = lu_.rows();
+    Vec x(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      Complex v = b(perm_(i));
+      for (Eigen::Index j = 0; j < i; ++j) v -= lu_(i, j) * x(j);
+      x(i) = v;
+    }
+    for (Eigen::Index i = n - 1; i >= 0; --i) {
+      Complex v = x(i);
+      for (Eigen::Index j = i + 1; j < n; ++j) v -= lu_(i, j) * x(j);
+      x(i) = v / lu_(i, i);
+    }
+    return x;
+  }
+
+  /// x with A^H x = b (P A = L U, so A^H = U^H L^H P).
+  Vec solve_adjoint(const Vec& b) const {
+    const Eigen::Index n = lu_.rows();
+    Vec w(n);
+    for (Eigen::Index i = 0; i < n; ++i) {  // U^H w = b
+      Complex v = b(i);
+      for (Eigen::Index j = 0; j < i; ++j) v -= std::conj(lu_(j, i)) * w(j);
+      w(i) = v / std::conj(lu_(i, i));
+    }
+    for (Eigen::Index i = n - 1; i >= 0; --i) {  // L^H v = w (unit diagonal)
+      Complex v = w(i);
+      for (Eigen::Index j = i + 1; j < n; ++j) v -= std::conj(lu_(j, i)) * w(j);
+      w(i) = v;
+    }
+    Vec x(n);
+    for (Eigen::Index i = 0; i < n; ++i) x(perm_(i)) = w(i);
+    return x;
+  }
+
+ private:
+  Mat lu_;
+  Eigen::Matrix<int, Eigen::Dynamic, 1, 0, Mat::MaxRowsAtCompileTime, 1> perm_;
+};
 
 /// Newton with matrices of at most MaxN modes on the stack (no heap traffic in the hot path).
 template <int MaxN>
@@ -317,6 +494,7 @@ NewtonRoot newton(const RationalForm& form, Complex p0, const VectorXcd& z0, con
     r.z = VectorXcd::Zero(n);
     return r;
   }
+  StackedForm stacked(form);
   Vec z = z0 / z0_norm;
   r.z = z;
   const Vec w = z;  // normalisation w^H z = 1
@@ -325,7 +503,7 @@ NewtonRoot newton(const RationalForm& form, Complex p0, const VectorXcd& z0, con
   Vec rhs(n + 1);
   bool small_step = false;
   for (int it = 0;; ++it) {
-    form.evaluate(r.p, T, dT);
+    stacked.evaluate(r.p, T, dT);
     const Vec Tz = T * z;
     const double t_norm = T.norm(), z_norm = z.norm();
     r.residual = t_norm * z_norm > 0 ? Tz.norm() / (t_norm * z_norm) : 0.0;
@@ -338,13 +516,13 @@ NewtonRoot newton(const RationalForm& form, Complex p0, const VectorXcd& z0, con
     J.topRightCorner(n, 1) = dT * z;
     J.bottomLeftCorner(1, n) = w.adjoint();
     J(n, n) = 0.0;
-    const Eigen::PartialPivLU<Big> lu(J);
+    const SmallLU<Big, Vec> lu(J);
     if (small_step || r.residual <= kResidualTolerance) {
       // Converged: the left vector from the adjoint bordered system J^H [y; mu] = e_n+1
       // (T^H y = 0 and (T' z)^H y = 1 at a root).
       Vec e = Vec::Zero(n + 1);
       e(n) = 1.0;
-      const Vec ym = lu.adjoint().solve(e);
+      const Vec ym = lu.solve_adjoint(e);
       r.z = z / z_norm;
       r.y = ym.head(n) * z_norm;  // keeps y^H T' z = 1 for the unit z
       r.status = ym.allFinite() ? Convergence::Converged : Convergence::NotFinite;
@@ -398,15 +576,27 @@ NewtonRoot newton_root(const RationalForm& form, Complex p0, const VectorXcd& z0
   return newton<Eigen::Dynamic>(form, p0, z0, options);
 }
 
-Complex root_derivative(const RationalForm& form, const RationalForm& shifted, double delta,
+namespace {
+
+template <class Mat>
+Complex derivative_with(const RationalForm& form, const RationalForm& shifted, double delta,
                         const NewtonRoot& root) {
-  MatrixXcd T0, T1;
+  Mat T0, T1;
   form.evaluate(root.p, T0);
   shifted.evaluate(root.p, T1);
-  const VectorXcd dTz = (T1 * root.z - T0 * root.z) / delta;
+  T1 -= T0;
+  const VectorXcd dTz = (T1 * root.z) / delta;
   Complex dp = -root.y.dot(dTz);  // y^H (T_t z)
   if (root.p.imag() == 0.0) dp = dp.real();
   return dp;
+}
+
+}  // namespace
+
+Complex root_derivative(const RationalForm& form, const RationalForm& shifted, double delta,
+                        const NewtonRoot& root) {
+  return form.modes() <= 8 ? derivative_with<SmallMatrix>(form, shifted, delta, root)
+                           : derivative_with<MatrixXcd>(form, shifted, delta, root);
 }
 
 // ------------------------------------------------------------------ a pair about to form

@@ -41,6 +41,11 @@ struct ModalSystem {
   Eigen::MatrixXd F;          ///< n x s: modal forces from the aero states
   Eigen::MatrixXd A;          ///< s x s: aero state matrix
   Eigen::MatrixXd G1, G2;     ///< s x n: state inputs from z and z'
+  /// The aggregated layout of the reduced solver: the states in blocks of n, one per pole, with
+  /// F = [I ... I] and A = diag(lambda_j I_n); these are the lambda_j (empty: states stacked strip
+  /// by strip). A system built without its state blocks (modal_system(.., false)) has F and A
+  /// empty: only G1, G2 and these poles, all the rational form needs.
+  std::vector<double> block_poles;
   AirspeedNotes notes;
   int modes() const { return static_cast<int>(M.rows()); }
   int states() const { return static_cast<int>(A.rows()); }
@@ -52,7 +57,8 @@ class AeroelasticModel {
 
   /// Eq. 16-17 at true airspeed `velocity`; `density_factor` scales the air density (used to
   /// continue the roots from the in-vacuo modes). Throws Error where the aerodynamics is invalid.
-  ModalSystem modal_system(double velocity, double density_factor = 1.0) const;
+  /// `state_blocks` false: an aggregated system leaves F and A empty (see ModalSystem::block_poles).
+  ModalSystem modal_system(double velocity, double density_factor = 1.0, bool state_blocks = true) const;
 
   /// The first-order state matrix of Eq. 18, state [z, z', x].
   static Eigen::MatrixXd state_matrix(const ModalSystem& s);
@@ -70,9 +76,7 @@ class AeroelasticModel {
   static void add_direct_terms(const ModalStrip& st, const aero::StripAero& a, ModalSystem& s);
   void stack_states(const std::vector<aero::StripAero>& strips, ModalSystem& s) const;
   void aggregate_states(const std::vector<aero::StripAero>& strips, ModalSystem& s) const;
-  void assemble_uniform(const aero::StripAero& a, ModalSystem& s) const;
-  /// sum_ab P(a,b) Gamma_ab (n x n).
-  Eigen::MatrixXd strip_integral(const Eigen::Matrix3d& P) const;
+  void assemble_uniform(const aero::StripAero& a, ModalSystem& s, bool state_blocks) const;
   /// The aerodynamics is the same on every strip (no spanwise variation of blowing).
   bool uniform_span() const;
 
@@ -80,7 +84,9 @@ class AeroelasticModel {
   std::shared_ptr<const StructuralCase> structure_;
   std::vector<ModalStrip> strips_;
   Eigen::MatrixXd rigid_rows_;  ///< 2 x n: w0 and theta0 of each mode (aircraft)
-  Eigen::MatrixXd gamma_[3][3];  ///< strip integrals of the modal kinematics (w, w', phi)
+  /// Strip integrals of the modal kinematics (w, w', phi): column 3 a + b is Gamma_ab stored
+  /// column-major (n^2 x 9), so that sum_ab P(a,b) Gamma_ab of many P is one matrix product.
+  Eigen::MatrixXd gamma_;
 };
 
 }  // namespace ccflutter::stability

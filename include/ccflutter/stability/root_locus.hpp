@@ -77,7 +77,9 @@ class RootLocus {
   RootSet roots(double v) const;
   /// The rational form at v.
   RationalForm form(double v) const { return family_.form(v); }
-  /// The first airspeed's eigen solve (untracked unstable roots at the sweep start).
+  /// The real positive roots of the state matrix at the first airspeed, with vectors (from one
+  /// eigen solve there: the untracked unstable roots at the sweep start are among them; the
+  /// vectors are computed only when there is one).
   const RootSet& start_roots() const { return start_roots_; }
 
   /// Relative tolerance of refined events (crossings, minima, splits).

@@ -55,6 +55,11 @@ std::optional<NeutralSubspace> neutral_subspace(const AeroelasticModel& model);
 RootSet solve_roots(const ModalSystem& system, double velocity,
                     const std::optional<NeutralSubspace>& neutral);
 
+/// The eigenvalues of the state matrix in the closed upper half plane (minus the neutral pair),
+/// without vectors (a third of the cost of solve_roots). Throws as solve_roots.
+std::vector<Complex> state_eigenvalues(const ModalSystem& system, double velocity,
+                                       const std::optional<NeutralSubspace>& neutral);
+
 /// The modal system as an n x n rational matrix function (see the file comment).
 struct RationalForm {
   Eigen::MatrixXd M, C, K;
