@@ -11,6 +11,7 @@ option(CCFLUTTER_MPI "Build the MPI case distributor (Debian OpenMPI)" OFF)
 option(CCFLUTTER_TESTS "Build the Catch2 tests" ON)
 option(CCFLUTTER_BENCH "Build the Google Benchmark benchmarks" OFF)
 option(CCFLUTTER_FUZZ "Build the libFuzzer config-loader target (clang only)" OFF)
+option(CCFLUTTER_FUZZ_CLI "Build the libFuzzer command-line target (clang, with the sanitized library)" OFF)
 set(CCFLUTTER_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined or thread")
 
 # Unity (jumbo) build by default: Eigen, CLI11 and Catch2 are header-only, and compiling them once
@@ -33,6 +34,26 @@ find_package(TBB REQUIRED)
 find_package(fmt REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C HL)   # HL: H5DS dimension scales
 find_package(Spectra 1.0 REQUIRED CONFIG)     # libspectra-dev ships spectra-config.cmake
+# Start-up time (issue 14): Debian's libhdf5.so needs libcurl (its read-only S3 driver) and with
+# it TLS, Kerberos and LDAP: 29 of the 54 shared libraries the executable loaded, about half of
+# what `ccflutter validate` cost. Debian's static archive links only the drivers ccflutter uses.
+option(CCFLUTTER_STATIC_HDF5 "Link Debian's static libhdf5 (faster start-up)" ON)
+set(CCFLUTTER_HDF5_LIBRARIES ${HDF5_C_HL_LIBRARIES} ${HDF5_C_LIBRARIES})
+if(CCFLUTTER_STATIC_HDF5)
+  list(GET HDF5_C_LIBRARIES 0 hdf5_first_library)
+  get_filename_component(hdf5_library_dir ${hdf5_first_library} DIRECTORY)
+  find_library(CCFLUTTER_HDF5_STATIC NAMES libhdf5_serial.a libhdf5.a
+               HINTS ${hdf5_library_dir} ${hdf5_library_dir}/.. NO_DEFAULT_PATH)
+  # the high-level library too (H5DS), else the shared libhdf5_hl.so brings the shared libhdf5
+  find_library(CCFLUTTER_HDF5_HL_STATIC NAMES libhdf5_serial_hl.a libhdf5_hl.a
+               HINTS ${hdf5_library_dir} ${hdf5_library_dir}/.. NO_DEFAULT_PATH)
+  find_library(CCFLUTTER_SZ NAMES sz)
+  find_library(CCFLUTTER_Z NAMES z)
+  if(CCFLUTTER_HDF5_STATIC AND CCFLUTTER_HDF5_HL_STATIC AND CCFLUTTER_SZ AND CCFLUTTER_Z)
+    set(CCFLUTTER_HDF5_LIBRARIES ${CCFLUTTER_HDF5_HL_STATIC} ${CCFLUTTER_HDF5_STATIC} ${CCFLUTTER_SZ} ${CCFLUTTER_Z}
+        ${CMAKE_DL_LIBS} m)
+  endif()
+endif()
 find_package(SuiteSparseCholmod REQUIRED)   # cmake/FindSuiteSparseCholmod.cmake (no config shipped)
 find_package(OpenSSL REQUIRED)            # SHA-256 for case keys and file content hashes
 find_package(nlohmann_json 3 REQUIRED)   # JSON output (summary --json, modes --json, ...)
@@ -115,7 +136,7 @@ target_include_directories(ccflutter_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_include_directories(ccflutter_core SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(ccflutter_core
   PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp TBB::tbb ${HDF5_C_LIBRARIES} ${HDF5_C_HL_LIBRARIES} Spectra::Spectra
+  PRIVATE yaml-cpp TBB::tbb ${CCFLUTTER_HDF5_LIBRARIES} Spectra::Spectra
           SuiteSparse::cholmod OpenSSL::Crypto)
 target_compile_definitions(ccflutter_core PRIVATE ${HDF5_DEFINITIONS})
 if(CCFLUTTER_MPI)
@@ -128,6 +149,20 @@ endif()
 
 file(GLOB CCFLUTTER_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(ccflutter ${CCFLUTTER_CLI_SOURCES})
+if(CCFLUTTER_FUZZ_CLI)
+  # libFuzzer target of the command line (fuzz/fuzz_cli.cpp; scripts/ci_hardening.sh fuzz): the
+  # CLI sources but main.cpp, with coverage, on the library of this (sanitizer) build.
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CCFLUTTER_FUZZ_CLI needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(fuzz_cli_sources ${CCFLUTTER_CLI_SOURCES})
+  list(REMOVE_ITEM fuzz_cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/main.cpp)
+  add_executable(fuzz_cli fuzz/fuzz_cli.cpp ${fuzz_cli_sources})
+  target_compile_options(fuzz_cli PRIVATE -fsanitize=fuzzer)
+  target_link_options(fuzz_cli PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(fuzz_cli PRIVATE ccflutter::core CLI11::CLI11 yaml-cpp nlohmann_json::nlohmann_json)
+  target_compile_definitions(fuzz_cli PRIVATE CCFLUTTER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+endif()
 target_compile_options(ccflutter PRIVATE -Wall -Wextra)
 target_link_libraries(ccflutter PRIVATE ccflutter::core CLI11::CLI11 yaml-cpp nlohmann_json::nlohmann_json)
 
@@ -148,7 +183,7 @@ if(CCFLUTTER_TESTS)
       add_executable(test_${layer} ${layer_tests})
       target_compile_options(test_${layer} PRIVATE -Wall -Wextra)
       target_link_libraries(test_${layer} PRIVATE ccflutter_test_main yaml-cpp TBB::tbb nlohmann_json::nlohmann_json
-                            ${HDF5_C_LIBRARIES})
+                            ${CCFLUTTER_HDF5_LIBRARIES})
       target_include_directories(test_${layer} SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
       add_dependencies(test_${layer} ccflutter)
       # --warn NoTests: a name ctest cannot pass back to Catch (CatchAddTests splits names at
@@ -236,7 +271,8 @@ if(CCFLUTTER_FUZZ)
   add_executable(fuzz_config fuzz/fuzz_config.cpp
     src/core/error.cpp src/core/units.cpp src/core/atmosphere.cpp
     src/study/value.cpp src/study/config.cpp src/study/study.cpp src/study/loader.cpp
-    src/aero/airfoil_table.cpp)
+    src/study/adaptive_spec.cpp src/io/outcome_table.cpp src/stability/case_result.cpp
+    src/aero/airfoil_table.cpp src/io/files.cpp)
   target_compile_features(fuzz_config PRIVATE cxx_std_17)
   target_include_directories(fuzz_config PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
   set(fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)

@@ -4,7 +4,8 @@
 // Layout of a result file (schema "ccflutter", schema_version "1.0"):
 //   /            attrs schema, schema_version, software_version, git_commit, created_utc,
 //                command_line, n_cases, n_failed, complete (0/1); extensions: study_name,
-//                study_cases (cases of the whole study; a shard holds some of them)
+//                study_cases (cases of the whole study; a shard holds some of them), study_key
+//                (hash of every case key of the whole study; merge checks it)
 //   /provenance/study_yaml           the study file, verbatim
 //   /study/case_id[n], case_key[n], status[n]; one dataset per swept key named by the dotted
 //                key: double if every value is a plain number (attr yaml_text keeps the texts),
@@ -73,6 +74,9 @@ struct ResultFile {
   std::vector<std::string> swept_keys;
   std::vector<ResultCase> cases;  ///< in index order
   int study_cases = 0;            ///< cases in the whole study (a shard has fewer); 0 = unknown
+  /// SHA-256 of every case's index, id and key in the whole study: shards of one study run with
+  /// the same inputs and overrides share it ("" = not recorded; root attribute study_key).
+  std::string study_key;
   /// Tables of a search or refine study (study/adaptive.hpp), stored beside the outcome tables
   /// under /study/outcomes; empty for an ordinary study.
   std::vector<OutcomeTable> design_tables;
@@ -93,8 +97,9 @@ void write_result_file(const std::string& path, const ResultFile& file);
 /// Read a result file; every field as written (doubles bit for bit). ResultFileError.
 ResultFile read_result_file(const std::string& path);
 
-/// One case in its own small file (the run cache), atomically, with a SHA-256 checksum of its
-/// content (attribute "checksum" = "sha256:<hex>").
+/// One case in its own small file (the run cache), atomically but without fsync (its seal finds
+/// a torn file after a power cut), with a SHA-256 checksum of its content (attribute
+/// "checksum" = "sha256:<hex>").
 void write_case_entry(const std::string& path, const ResultCase& c);
 /// Read a case entry; ResultFileError if truncated, corrupted, foreign or the checksum differs.
 ResultCase read_case_entry(const std::string& path);
