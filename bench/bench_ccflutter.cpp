@@ -214,7 +214,7 @@ void BM_PaperStudies(benchmark::State& state) {
 }
 
 void BM_Study100x200(benchmark::State& state) {
-  // A 100-case, 200-airspeed study (10 sweeps x 10 fuselage inertias) with -j 2.
+  // A 100-case, 200-airspeed study (10 sweeps x 10 fuselage inertias) with -j 1 and -j 2.
   const auto path = std::filesystem::temp_directory_path() / "ccflutter_bench_100x200.yaml";
   std::ofstream(path) << "study: bench_100x200\nbase: " << kSource << "/configs/baseline.yaml\n"
                       << "set:\n  wing.blowing: {schedule: constant_pressure_ratio, cmu_mach2: 0.004}\n"
@@ -280,7 +280,7 @@ BENCHMARK(BM_WholeCase)->Arg(10)->Arg(20)->Arg(40)->Arg(80)->Arg(160)->Arg(320)-
 BENCHMARK(BM_Case95)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CaseStages)->Arg(95)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperStudies)->Arg(1)->Arg(2)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
-BENCHMARK(BM_Study100x200)->Arg(2)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_Study100x200)->Arg(1)->Arg(2)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_CachedRerun)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
 
 BENCHMARK_MAIN();

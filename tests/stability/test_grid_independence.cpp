@@ -1,8 +1,8 @@
 // Acceptance test of issue 13: for every reduced regression study, the crossings (kind, mode,
 // airspeed to 1e-6 relative) and the least damping per mode (damping, airspeed and required
 // structural damping to 1e-6) computed on 6 output airspeeds equal those on 1000 output airspeeds
-// over the same range. (The same check on the full studies in studies/ is
-// scripts/check_grid_independence.sh; it takes longer.)
+// over the same range. The same check on every study in studies/ is the hidden test
+// "[.acceptance_studies]" (scripts/check_grid_independence.sh runs it; about a minute).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -51,16 +51,13 @@ void compare(const stability::CaseResult& a, const stability::CaseResult& b) {
   }
 }
 
-}  // namespace
-
-TEST_CASE("crossings and minima of every reduced regression study are the same on 6 and 1000 airspeeds",
-          "[stability][acceptance]") {
-  const std::filesystem::path dir = std::filesystem::path(CCFLUTTER_SOURCE_DIR) / "tests/regression/studies";
+/// Every case of every study in `folder` on 6 and on 1000 airspeeds over its range; the cases run.
+int check_folder(const std::string& folder) {
+  const std::filesystem::path dir = std::filesystem::path(CCFLUTTER_SOURCE_DIR) / folder;
   std::vector<std::filesystem::path> studies;
   for (const auto& e : std::filesystem::directory_iterator(dir))
     if (e.path().extension() == ".yaml") studies.push_back(e.path());
   std::sort(studies.begin(), studies.end());
-  REQUIRE(studies.size() >= 7);
   int cases = 0;
   for (const auto& path : studies) {
     study::InputCache cache;
@@ -76,7 +73,21 @@ TEST_CASE("crossings and minima of every reduced regression study are the same o
       ++cases;
     }
   }
-  CHECK(cases >= 15);
+  return cases;
+}
+
+}  // namespace
+
+TEST_CASE("crossings and minima of every reduced regression study are the same on 6 and 1000 airspeeds",
+          "[stability][acceptance]") {
+  CHECK(check_folder("tests/regression/studies") >= 15);
+}
+
+TEST_CASE("crossings and minima of every study in studies/ are the same on 6 and 1000 airspeeds",
+          "[.acceptance_studies]") {
+  const int cases = check_folder("studies");
+  WARN("cases checked: " << cases);
+  CHECK(cases >= 60);
 }
 
 }  // namespace test_grid_independence
