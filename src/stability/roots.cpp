@@ -87,6 +87,54 @@ void check_eigenvalues(const Solver& es, double velocity) {
         velocity));
 }
 
+/// D^-1 A D with D a diagonal of powers of 2 that balances the row and column norms (LAPACK's
+/// dgebal without permutations; exact in floating point). Returns D.
+VectorXd balance(MatrixXd& A) {
+  const Eigen::Index n = A.rows();
+  VectorXd d = VectorXd::Ones(n);
+  bool done = false;
+  for (int sweep = 0; sweep < 100 && !done; ++sweep) {
+    done = true;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double c = A.col(i).cwiseAbs().sum() - std::abs(A(i, i));
+      double r = A.row(i).cwiseAbs().sum() - std::abs(A(i, i));
+      if (!(c > 0) || !(r > 0)) continue;
+      const double before = c + r;
+      double f = 1.0;
+      while (c < 0.5 * r) c *= 2.0, r *= 0.5, f *= 2.0;
+      while (c >= 2.0 * r) c *= 0.5, r *= 2.0, f *= 0.5;
+      if (c + r >= 0.95 * before) continue;
+      done = false;
+      d(i) *= f;
+      A.row(i) /= f;
+      A.col(i) *= f;
+    }
+  }
+  return d;
+}
+
+struct Eigenpairs {
+  Eigen::VectorXcd values;
+  Eigen::MatrixXcd vectors;  ///< empty unless asked for
+};
+
+/// The eigenvalues (and vectors) of A. Eigen's QR iteration does not balance; where it does not
+/// converge it is run again on the balanced matrix (vectors mapped back by D).
+Eigenpairs eigenpairs(const MatrixXd& A, bool vectors, double velocity) {
+  Eigen::EigenSolver<MatrixXd> es(A, vectors);
+  if (es.info() == Eigen::Success) {
+    check_eigenvalues(es, velocity);
+    return {es.eigenvalues(), vectors ? Eigen::MatrixXcd(es.eigenvectors()) : Eigen::MatrixXcd()};
+  }
+  MatrixXd B = A;
+  const VectorXd d = balance(B);
+  es.compute(B, vectors);
+  check_eigenvalues(es, velocity);
+  Eigenpairs out{es.eigenvalues(), Eigen::MatrixXcd()};
+  if (vectors) out.vectors = d.cast<Complex>().asDiagonal() * es.eigenvectors();
+  return out;
+}
+
 }  // namespace
 
 RootSet solve_roots(const ModalSystem& system, double velocity,
@@ -99,12 +147,11 @@ RootSet solve_roots(const ModalSystem& system, double velocity,
   out.notes = system.notes;
 
   if (!neutral) {
-    Eigen::EigenSolver<MatrixXd> es(A, true);
-    check_eigenvalues(es, velocity);
+    const Eigenpairs es = eigenpairs(A, true, velocity);
     for (int k = 0; k < dim; ++k) {
-      const Complex p = es.eigenvalues()(k);
+      const Complex p = es.values(k);
       if (p.imag() < 0) continue;
-      add_candidate(out, make_candidate(A, p, es.eigenvectors().col(k), n, norm_a));
+      add_candidate(out, make_candidate(A, p, es.vectors.col(k), n, norm_a));
     }
     return out;
   }
@@ -113,12 +160,11 @@ RootSet solve_roots(const ModalSystem& system, double velocity,
   const MatrixXd Q = d.qr.householderQ();
   const MatrixXd& B = d.B;
   const MatrixXd A11 = B.topLeftCorner(2, 2), A12 = B.topRightCorner(2, dim - 2);
-  Eigen::EigenSolver<MatrixXd> es(B.bottomRightCorner(dim - 2, dim - 2), true);
-  check_eigenvalues(es, velocity);
+  const Eigenpairs es = eigenpairs(B.bottomRightCorner(dim - 2, dim - 2), true, velocity);
   for (int k = 0; k < dim - 2; ++k) {
-    const Complex p = es.eigenvalues()(k);
+    const Complex p = es.values(k);
     if (p.imag() < 0) continue;
-    const VectorXcd y = es.eigenvectors().col(k);
+    const VectorXcd y = es.vectors.col(k);
     // Back to the full state: [u; y] with (p I - A11) u = A12 y.
     const Eigen::Matrix2cd shifted = p * Eigen::Matrix2cd::Identity() - A11.cast<Complex>();
     VectorXcd full(dim);
@@ -135,11 +181,10 @@ std::vector<Complex> state_eigenvalues(const ModalSystem& system, double velocit
   check_finite(A, velocity);
   const int n = system.modes();
   const MatrixXd B = neutral ? deflate(A, n, velocity, *neutral).B.bottomRightCorner(A.rows() - 2, A.rows() - 2).eval() : A;
-  Eigen::EigenSolver<MatrixXd> es(B, false);
-  check_eigenvalues(es, velocity);
+  const Eigenpairs es = eigenpairs(B, false, velocity);
   std::vector<Complex> out;
-  for (Eigen::Index k = 0; k < es.eigenvalues().size(); ++k)
-    if (es.eigenvalues()(k).imag() >= 0) out.push_back(es.eigenvalues()(k));
+  for (Eigen::Index k = 0; k < es.values.size(); ++k)
+    if (es.values(k).imag() >= 0) out.push_back(es.values(k));
   return out;
 }
 
