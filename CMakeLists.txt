@@ -266,6 +266,8 @@ if(CCFLUTTER_TESTS)
   add_test(NAME "scripts: explore.py decimation, outcomes, bad inputs and a hostile study YAML"
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/scripts/test_explore.py
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties("scripts: explore.py decimation, outcomes, bad inputs and a hostile study YAML"
+                       PROPERTIES ENVIRONMENT "CCFLUTTER=$<TARGET_FILE:ccflutter>")
   # The study explorer's pages in headless Chromium (tests/browser/, docs/EXPLORER.md): pages of
   # the reduced studies run here, and of the paper's results/*.h5 when `make paper` has made them.
   add_test(NAME "browser: explorer pages of the reduced studies in headless Chromium"
@@ -312,7 +314,7 @@ if(CCFLUTTER_FUZZ)
     src/core/error.cpp src/core/units.cpp src/core/atmosphere.cpp
     src/study/value.cpp src/study/config.cpp src/study/study.cpp src/study/loader.cpp
     src/study/adaptive_spec.cpp src/io/outcome_table.cpp src/stability/case_result.cpp
-    src/aero/airfoil_table.cpp src/io/files.cpp)
+    src/aero/airfoil_table.cpp src/io/files.cpp src/stability/structural_key.cpp)
   target_compile_features(fuzz_config PRIVATE cxx_std_17)
   target_include_directories(fuzz_config PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
   set(fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)

@@ -263,19 +263,31 @@ def derive_outcomes(labels, crossings, min_damping):
 
 
 def read_mode_shapes(group):
-    """Flutter mode shapes at crossings, when the file holds them (the design-space issue adds
-    them; none of the result files written today do). Expected: a group `crossing_modes` with
-    one subgroup per crossing, attributes mode, kind, velocity, and datasets `station` [nS],
-    `bending_amplitude`, `bending_phase` [deg], `twist_amplitude`, `twist_phase` [deg] (each
-    [nS]) and optionally `participation` (compound: mode, value). Returns [] when absent."""
+    """The mode at each crossing (DESIGN.md section 5, /cases/<id>/crossing_modes/<n>/; written
+    since the design-space issue, item 6): attributes crossing, mode, kind, velocity,
+    eigenvalue_real/imag, residual, semichord, rigid_body_known (and rigid_body_note), for an
+    aircraft fuselage_plunge/pitch_amplitude/phase; datasets `station` [nS], `bending_amplitude`
+    (w/b), `bending_phase` [deg], `twist_amplitude` [rad], `twist_phase` [deg] and the table
+    `participation` (mode, participation, amplitude, phase). In crossing order; [] when absent."""
     if "crossing_modes" not in group:
         return []
     shapes = []
     for sub in group["crossing_modes"].values():
         if not isinstance(sub, h5py.Group):
             continue
-        shape = {"mode": text(sub.attrs.get("mode", "")), "kind": text(sub.attrs.get("kind", "")),
-                 "velocity": number(sub.attrs.get("velocity", float("nan")))}
+        a = sub.attrs
+        shape = {"crossing": int(a.get("crossing", len(shapes))),
+                 "mode": text(a.get("mode", "")), "kind": text(a.get("kind", "")),
+                 "velocity": number(a.get("velocity", float("nan"))),
+                 "eigenvalue": [number(a.get("eigenvalue_real", float("nan"))),
+                                number(a.get("eigenvalue_imag", float("nan")))],
+                 "rigid_body_known": bool(a.get("rigid_body_known", 1)),
+                 "rigid_body_note": text(a.get("rigid_body_note", "")),
+                 "fixture": text(a.get("fixture", ""))}
+        for name in ("fuselage_plunge_amplitude", "fuselage_plunge_phase",
+                     "fuselage_pitch_amplitude", "fuselage_pitch_phase"):
+            if name in a:
+                shape[name] = number(a[name])
         for name in ("station", "bending_amplitude", "bending_phase", "twist_amplitude",
                      "twist_phase"):
             if name in sub:
@@ -284,6 +296,7 @@ def read_mode_shapes(group):
         shape["participation"] = table_rows(sub, "participation")
         if "station" in shape:
             shapes.append(shape)
+    shapes.sort(key=lambda x: x["crossing"])
     return shapes
 
 
@@ -292,6 +305,45 @@ def read_sensitivities(group):
     result files written today do). Expected: a compound table `sensitivities` with columns
     parameter, quantity, mode, value and normalised (theta/y dy/dtheta). Returns [] when absent."""
     return table_rows(group, "sensitivities")
+
+
+def outcomes_from_tables(f):
+    """The outcome table of the page from the study-level tables /study/outcomes/modes and
+    /study/outcomes/cases (docs/OUTCOMES.md), which the engine computed from the cases: case id
+    -> {"first": ..., "modes": {mode: ...}} in the form of derive_outcomes (plus the EAS
+    columns). None when the file has no such tables (files written before them)."""
+    if "study/outcomes/modes" not in f or "study/outcomes/cases" not in f:
+        return None
+    flag = lambda x: bool(x) if x is not None else False  # NaN (no event) reads as None
+    out = {}
+    for r in table_rows(f["study/outcomes"], "cases"):
+        kind = r.get("first_instability_kind") or ""
+        first = None
+        if kind.endswith("_onset"):
+            first = {"velocity": r.get("first_instability_tas"),
+                     "velocity_eas": r.get("first_instability_eas"),
+                     "mode": r.get("first_instability_mode"), "kind": kind.split("_")[0],
+                     "frequency": r.get("first_instability_frequency"),
+                     "mach": r.get("first_instability_mach"),
+                     "at_sweep_start": flag(r.get("first_instability_at_sweep_start"))}
+        out[r.get("case_id")] = {"first": first, "modes": {}}
+    for r in table_rows(f["study/outcomes"], "modes"):
+        entry = out.setdefault(r.get("case_id"), {"first": None, "modes": {}})
+        entry["modes"][r.get("mode")] = {
+            "flutter_onset": r.get("flutter_onset_tas"),
+            "flutter_onset_eas": r.get("flutter_onset_eas"),
+            "flutter_onset_frequency": r.get("flutter_onset_frequency"),
+            "flutter_onset_mach": r.get("flutter_onset_mach"),
+            "flutter_onset_at_start": flag(r.get("flutter_onset_at_sweep_start")),
+            "flutter_recovery": r.get("flutter_recovery_tas"),
+            "divergence_onset": r.get("divergence_onset_tas"),
+            "divergence_onset_eas": r.get("divergence_onset_eas"),
+            "divergence_onset_at_start": flag(r.get("divergence_onset_at_sweep_start")),
+            "divergence_recovery": r.get("divergence_recovery_tas"),
+            "min_damping": r.get("min_damping"),
+            "min_damping_velocity": r.get("min_damping_tas"),
+            "required_damping": r.get("required_structural_damping")}
+    return out
 
 
 def read_study_outcomes(f):
@@ -427,6 +479,11 @@ def read_result(path):
                 cid = text(g.attrs.get("id", g.name.rsplit("/", 1)[-1]))
                 cases.append(read_case(g, rows.get(cid, i), swept))
             study_outcomes = read_study_outcomes(f)
+            from_tables = outcomes_from_tables(f)
+            if from_tables is not None:  # the engine's study-level table, where it exists
+                for case in cases:
+                    if case["id"] in from_tables and case["status"] == "ok":
+                        case["outcomes"] = from_tables[case["id"]]
         except InputError:
             raise
         except (OSError, KeyError, ValueError, TypeError, IndexError) as e:
@@ -443,7 +500,8 @@ def read_result(path):
                       "file": path.name, "study_yaml": study_yaml, "attrs": attrs},
             "units": units, "swept": swept, "cases": cases,
             "study_outcomes": study_outcomes,
-            "outcome_source": ("/study/outcomes" if study_outcomes is not None else
+            "outcome_source": ("/study/outcomes/modes and /study/outcomes/cases (computed by the "
+                               "engine)" if from_tables is not None else
                                "derived by explore.py from each case's crossings and "
                                "min_damping tables")}
 

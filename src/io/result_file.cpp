@@ -232,6 +232,43 @@ h5::Table min_damping_table(const std::vector<stability::MinDamping>& rows) {
           Column::of_doubles("required_structural_damping", required)};
 }
 
+
+/// analysis.sensitivities (SENSITIVITIES.md): one row per event quantity and parameter.
+h5::Table sensitivities_table(const std::vector<stability::Sensitivity>& rows,
+                              const std::string& velocity_units) {
+  std::vector<std::string> parameter, quantity, mode, status, parameter_units, y_units, d_units;
+  std::vector<double> value, normalised, theta, step, at, y;
+  for (const auto& x : rows) {
+    parameter.push_back(x.parameter);
+    quantity.push_back(x.quantity);
+    mode.push_back(x.mode);
+    value.push_back(x.derivative);
+    normalised.push_back(x.normalised);
+    status.push_back(x.status);
+    parameter_units.push_back(x.parameter_units);
+    theta.push_back(x.parameter_value);
+    step.push_back(x.step);
+    at.push_back(x.event_velocity);
+    y.push_back(x.quantity_value);
+    y_units.push_back(stability::sensitivity_quantity_units(x.quantity, velocity_units));
+    d_units.push_back(y_units.back() + " per " +
+                      (x.parameter_units.empty() ? "config unit" : x.parameter_units));
+  }
+  return {Column::of_strings("parameter", parameter),
+          Column::of_strings("quantity", quantity),
+          Column::of_strings("mode", mode),
+          Column::of_doubles("value", value),
+          Column::of_doubles("normalised", normalised),
+          Column::of_strings("status", status),
+          Column::of_doubles("parameter_value", theta),
+          Column::of_strings("parameter_units", parameter_units),
+          Column::of_doubles("step", step),
+          Column::of_doubles("event_velocity", at),
+          Column::of_doubles("quantity_value", y),
+          Column::of_strings("quantity_units", y_units),
+          Column::of_strings("value_units", d_units)};
+}
+
 void write_modes_and_tables(const Group& g, const CaseResult& r) {
   const std::string v_units = unit_names(r.units).velocity;
   set_units(g.write_strings("mode_label", r.mode_label), "");
@@ -242,6 +279,86 @@ void write_modes_and_tables(const Group& g, const CaseResult& r) {
   set_units(g.write_table("min_damping", min_damping_table(r.min_damping)),
             fmt::format("damping [1], velocity [{}], required_structural_damping [1]", v_units));
   set_units(g.write_strings("notes", r.notes), "");
+  if (!r.sensitivities.empty())
+    set_units(g.write_table("sensitivities", sensitivities_table(r.sensitivities, v_units)),
+              fmt::format("value [value_units: quantity_units per parameter_units], normalised "
+                          "[1: parameter_value / quantity_value * value], parameter_value and step "
+                          "[parameter_units], event_velocity [{}], quantity_value [quantity_units]",
+                          v_units));
+}
+
+// ------------------------------------------------------------------ the mode at each crossing
+
+// /cases/<id>/crossing_modes/<crossing>/ (DESIGN.md section 5): the complex datasets are the
+// data (read back bit for bit); amplitudes, phases and participation are written for readers.
+double phase_deg(std::complex<double> x) { return std::arg(x) * 180.0 / M_PI; }
+
+std::vector<std::complex<double>> entries(const Eigen::VectorXcd& v) {
+  return {v.data(), v.data() + v.size()};
+}
+
+void write_amplitude_phase(const Group& g, const std::string& name, const Eigen::VectorXcd& v,
+                           const std::string& units) {
+  std::vector<double> amplitude, phase;
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    amplitude.push_back(std::abs(v(i)));
+    phase.push_back(phase_deg(v(i)));
+  }
+  set_units(g.write_doubles(name + "_amplitude", amplitude), units);
+  set_units(g.write_doubles(name + "_phase", phase), "deg");
+}
+
+void write_crossing_mode(const Group& parent, const stability::CrossingMode& m, UnitSystem units) {
+  Group g = parent.create_group(fmt::format("{}", m.crossing));
+  g.write_attribute("crossing", m.crossing);
+  g.write_attribute("mode", m.mode);
+  g.write_attribute("kind", stability::to_string(m.kind));
+  g.write_attribute("velocity", m.velocity);
+  g.write_attribute("eigenvalue_real", m.eigenvalue.real());
+  g.write_attribute("eigenvalue_imag", m.eigenvalue.imag());
+  g.write_attribute("residual", m.residual);
+  g.write_attribute("semichord", m.semichord);
+  g.write_attribute("rigid_body_known", m.rigid_body_known ? 1 : 0);
+  if (!m.rigid_body_known)
+    g.write_attribute("rigid_body_note",
+                      "a free aircraft's root at p = 0: its rigid-body part is a steady plunge and "
+                      "pitch drift, not a displacement; the shape and participation are of the "
+                      "elastic deformation (the retained elastic modes) only");
+  g.write_attribute("normalisation",
+                    "q(s, t) = Re(x(s) exp(p t)); bending = w / semichord, twist = phi [rad]; "
+                    "the largest of |bending| and |twist| over the nodes is 1 at phase 0");
+  set_units(g.write_doubles("station", m.station), unit_names(units).length);
+  set_units(g.write_complex("bending", entries(m.bending)), "1");
+  set_units(g.write_complex("twist", entries(m.twist)), "rad");
+  write_amplitude_phase(g, "bending", m.bending, "1");
+  write_amplitude_phase(g, "twist", m.twist, "rad");
+  set_units(g.write_strings("coordinate", m.coordinate), "");
+  set_units(g.write_complex("modal", entries(m.modal)), "1");
+  std::vector<double> share, amplitude, phase;
+  for (Eigen::Index i = 0; i < m.modal.size(); ++i) {
+    share.push_back(m.participation(static_cast<int>(i)));
+    amplitude.push_back(std::abs(m.modal(i)));
+    phase.push_back(phase_deg(m.modal(i)));
+  }
+  set_units(g.write_table("participation",
+                          {Column::of_strings("mode", m.coordinate),
+                           Column::of_doubles("participation", share),
+                           Column::of_doubles("amplitude", amplitude),
+                           Column::of_doubles("phase", phase)}),
+            "participation [1], amplitude [1], phase [deg]");
+  if (!m.coordinate.empty() && m.coordinate.front() == "PL") {  // an aircraft: the fuselage
+    set_units(g.write_complex("fuselage", {m.plunge, m.pitch}), "w0 / semichord [1], theta0 [rad]");
+    g.write_attribute("fuselage_plunge_amplitude", std::abs(m.plunge));
+    g.write_attribute("fuselage_plunge_phase", phase_deg(m.plunge));
+    g.write_attribute("fuselage_pitch_amplitude", std::abs(m.pitch));
+    g.write_attribute("fuselage_pitch_phase", phase_deg(m.pitch));
+  }
+}
+
+void write_crossing_modes(const Group& g, const CaseResult& r) {
+  if (r.crossing_modes.empty()) return;
+  Group modes = g.create_group("crossing_modes");
+  for (const auto& m : r.crossing_modes) write_crossing_mode(modes, m, r.units);
 }
 
 // Written only when known (result files; cache entries leave them to the study).
@@ -268,6 +385,7 @@ void write_case_group(const Group& cases, const ResultCase& c) {
   set_units(g.write_string("config_yaml", c.resolved_yaml), "");
   write_curves(g, c);
   write_modes_and_tables(g, c.result);
+  write_crossing_modes(g, c.result);
 }
 
 // ------------------------------------------------------------------ reading a case
@@ -320,6 +438,77 @@ std::vector<stability::MinDamping> read_min_damping(const Group& g) {
   return out;
 }
 
+Eigen::VectorXcd read_complex_vector(const Group& g, const std::string& name) {
+  Dataset d = g.open_dataset(name);
+  if (d.shape().size() != 1) d.fail("expected one dimension");
+  const auto v = d.read_complex();
+  return Eigen::Map<const Eigen::VectorXcd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+stability::CrossingMode read_crossing_mode(const Group& g) {
+  stability::CrossingMode m;
+  m.crossing = static_cast<int>(g.read_int_attribute("crossing"));
+  m.mode = g.read_string_attribute("mode");
+  try {
+    m.kind = stability::crossing_kind_from_string(g.read_string_attribute("kind"));
+  } catch (const Error& e) {
+    g.fail(e.what());
+  }
+  m.velocity = g.read_double_attribute("velocity");
+  m.eigenvalue = {g.read_double_attribute("eigenvalue_real"), g.read_double_attribute("eigenvalue_imag")};
+  m.residual = g.read_double_attribute("residual");
+  m.semichord = g.read_double_attribute("semichord");
+  m.rigid_body_known = g.read_int_attribute("rigid_body_known") != 0;
+  m.station = read_vector(g, "station");
+  m.bending = read_complex_vector(g, "bending");
+  m.twist = read_complex_vector(g, "twist");
+  m.coordinate = g.open_dataset("coordinate").read_strings();
+  m.modal = read_complex_vector(g, "modal");
+  if (m.bending.size() != static_cast<Eigen::Index>(m.station.size()) ||
+      m.twist.size() != m.bending.size() ||
+      m.modal.size() != static_cast<Eigen::Index>(m.coordinate.size()))
+    g.fail("station, bending, twist (and modal, coordinate) differ in length");
+  if (g.contains("fuselage")) {
+    const Eigen::VectorXcd f = read_complex_vector(g, "fuselage");
+    if (f.size() != 2) g.fail("fuselage: expected 2 entries (plunge, pitch)");
+    m.plunge = f(0);
+    m.pitch = f(1);
+  }
+  return m;
+}
+
+std::vector<stability::CrossingMode> read_crossing_modes(const Group& g) {
+  std::vector<stability::CrossingMode> out;
+  if (!g.contains("crossing_modes")) return out;  // no crossings, or a file from before them
+  Group modes = g.open_group("crossing_modes");
+  for (const auto& name : modes.member_names()) out.push_back(read_crossing_mode(modes.open_group(name)));
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.crossing < b.crossing; });
+  return out;
+}
+
+std::vector<stability::Sensitivity> read_sensitivities(const Group& g) {
+  if (!g.contains("sensitivities")) return {};  // not asked for (or a file from before them)
+  Dataset d = g.open_dataset("sensitivities");
+  const h5::Table t = d.read_table();
+  using K = Column::Kind;
+  const auto& parameter = column(d, t, "parameter", K::String).strings;
+  const auto& quantity = column(d, t, "quantity", K::String).strings;
+  const auto& mode = column(d, t, "mode", K::String).strings;
+  const auto& value = column(d, t, "value", K::Double).doubles;
+  const auto& normalised = column(d, t, "normalised", K::Double).doubles;
+  const auto& status = column(d, t, "status", K::String).strings;
+  const auto& theta = column(d, t, "parameter_value", K::Double).doubles;
+  const auto& units = column(d, t, "parameter_units", K::String).strings;
+  const auto& step = column(d, t, "step", K::Double).doubles;
+  const auto& at = column(d, t, "event_velocity", K::Double).doubles;
+  const auto& y = column(d, t, "quantity_value", K::Double).doubles;
+  std::vector<stability::Sensitivity> out;
+  for (std::size_t k = 0; k < parameter.size(); ++k)
+    out.push_back({parameter[k], units[k], theta[k], step[k], quantity[k], mode[k], at[k], y[k],
+                   value[k], normalised[k], status[k]});
+  return out;
+}
+
 void read_case_attributes(const Group& g, ResultCase& c) {
   CaseResult& r = c.result;
   c.id = g.read_string_attribute("id");
@@ -364,6 +553,8 @@ ResultCase read_case_group(const Group& g) {
   r.crossings = read_crossings(g);
   r.min_damping = read_min_damping(g);
   r.notes = g.open_dataset("notes").read_strings();
+  r.crossing_modes = read_crossing_modes(g);
+  r.sensitivities = read_sensitivities(g);
   return c;
 }
 

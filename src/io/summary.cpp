@@ -1,5 +1,6 @@
 #include "ccflutter/io/summary.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -39,8 +40,35 @@ json crossings_json(const ResultCase& c) {
               {"mach", x.mach},         {"damping_threshold", x.damping_threshold},
               {"velocity_eas", eas_json(c, x.velocity)}};
     if (x.at_sweep_start) j["at_sweep_start"] = true;  // DESIGN §3: present only when true
+    // The mode there (DESIGN §5 crossing_modes): share of each retained mode.
+    const auto row = static_cast<int>(out.size());
+    for (const auto& m : r.crossing_modes)
+      if (m.crossing == row) {
+        json share = json::object();
+        for (std::size_t i = 0; i < m.coordinate.size(); ++i)
+          share[m.coordinate[i]] = m.participation(static_cast<int>(i));
+        j["participation"] = share;
+      }
     out.push_back(j);
   }
+  return out;
+}
+
+/// analysis.sensitivities (SENSITIVITIES.md); NaN (undefined: see status) is written as null.
+json sensitivities_json(const stability::CaseResult& r) {
+  json out = json::array();
+  for (const auto& x : r.sensitivities)
+    out.push_back({{"parameter", x.parameter},
+                   {"parameter_units", x.parameter_units},
+                   {"parameter_value", x.parameter_value},
+                   {"step", x.step},
+                   {"quantity", x.quantity},
+                   {"mode", x.mode},
+                   {"event_velocity", x.event_velocity},
+                   {"quantity_value", x.quantity_value},
+                   {"derivative", x.derivative},
+                   {"normalised", x.normalised},
+                   {"status", x.status}});
   return out;
 }
 
@@ -75,6 +103,7 @@ json case_json(const ResultFile& file, const ResultCase& c) {
             {"min_damping", min_damping}};
   if (r.status == CaseStatus::Failed) j["message"] = r.message;
   if (std::isfinite(c.conditions.density)) j["density"] = c.conditions.density;
+  if (!r.sensitivities.empty()) j["sensitivities"] = sensitivities_json(r);  // added key
   if (other_build(file, c))  // added key: present only where the case's build is not the file's
     j["computed_by"] = {{"software_version", c.software_version}, {"git_commit", c.git_commit}};
   return j;
@@ -102,19 +131,38 @@ std::string eas_text(const ResultCase& c, double tas) {
   return std::isnan(eas) ? "-" : fmt::format("{:.7g}", eas);
 }
 
+/// The retained modes with at least 5 % of the mode's energy at crossing k, largest first
+/// ("1B 80% 1T 20%"); "" when no shape is stored.
+std::string shape_text(const stability::CaseResult& r, int k) {
+  for (const auto& m : r.crossing_modes) {
+    if (m.crossing != k) continue;
+    std::vector<std::pair<double, std::string>> shares;
+    for (std::size_t i = 0; i < m.coordinate.size(); ++i)
+      shares.emplace_back(m.participation(static_cast<int>(i)), m.coordinate[i]);
+    std::stable_sort(shares.begin(), shares.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    std::string text;
+    for (const auto& [share, label] : shares)
+      if (share >= 0.05) text += fmt::format("{}{} {:.0f}%", text.empty() ? "" : " ", label, 100 * share);
+    return m.rigid_body_known ? text : text + " (elastic part)";
+  }
+  return "";
+}
+
 std::string crossings_text(const ResultCase& c, const std::string& v) {
   const auto& r = c.result;
   if (r.crossings.empty()) return "  crossings: none\n";
   std::string out =
-      fmt::format("  crossings\n    {:<6} {:<20} {:>16} {:>17} {:>8} {:>10} {:>14}\n", "mode", "kind",
+      fmt::format("  crossings\n    {:<6} {:<20} {:>16} {:>17} {:>8} {:>10} {:>14}  {}\n", "mode", "kind",
                   "velocity [" + v + "]", "frequency [rad/s]", "mach", "threshold",
-                  "EAS [" + v + "]");
+                  "EAS [" + v + "]", "mode shape");
   bool at_start = false;
-  for (const auto& x : r.crossings) {
+  for (std::size_t k = 0; k < r.crossings.size(); ++k) {
+    const auto& x = r.crossings[k];
     // velocities to 7 digits: crossings are refined to 1e-6 relative; + 0.0 shows -0 as 0
-    out += fmt::format("    {:<6} {:<20} {:>15.7g}{} {:>17.6g} {:>8.4f} {:>10.4g} {:>14}\n", x.mode,
+    out += fmt::format("    {:<6} {:<20} {:>15.7g}{} {:>17.6g} {:>8.4f} {:>10.4g} {:>14}  {}\n", x.mode,
                        stability::to_string(x.kind), x.velocity, x.at_sweep_start ? "*" : " ",
-                       x.frequency, x.mach, x.damping_threshold + 0.0, eas_text(c, x.velocity));
+                       x.frequency, x.mach, x.damping_threshold + 0.0, eas_text(c, x.velocity),
+                       shape_text(r, static_cast<int>(k)));
     at_start = at_start || x.at_sweep_start;
   }
   if (at_start) out += "    * unstable at the first airspeed of the sweep\n";
@@ -130,6 +178,23 @@ std::string min_damping_text(const ResultCase& c, const std::string& v) {
   for (const auto& m : r.min_damping)
     out += fmt::format("    {:<6} {:>12.5g} {:>16.7g} {:>21.5g} {:>14}\n", m.mode, m.damping,
                        m.velocity, m.required_structural_damping + 0.0, eas_text(c, m.velocity));
+  return out;
+}
+
+std::string sensitivities_text(const stability::CaseResult& r, const std::string& v) {
+  if (r.sensitivities.empty()) return "";
+  std::string out = fmt::format(
+      "  sensitivities (normalised = theta/y dy/dtheta; derivative in y units per parameter unit)\n"
+      "    {:<6} {:<28} {:>16} {:<24} {:>14} {:>11}  {}\n",
+      "mode", "quantity y", "at [" + v + "]", "parameter theta", "derivative", "normalised", "status");
+  for (const auto& x : r.sensitivities) {
+    const std::string theta = x.parameter_units.empty()
+                                  ? x.parameter
+                                  : fmt::format("{} [{}]", x.parameter, x.parameter_units);
+    out += fmt::format("    {:<6} {:<28} {:>16.7g} {:<24} {:>14.6g} {:>11.4g}  {}\n", x.mode,
+                       x.quantity, x.event_velocity, theta, x.derivative + 0.0,
+                       x.normalised + 0.0, x.status);
+  }
   return out;
 }
 
@@ -161,6 +226,7 @@ std::string summary_text(const ResultFile& file) {
     out += modes_text(r);
     if (r.status == CaseStatus::Ok || !r.crossings.empty()) out += crossings_text(c, v);
     out += min_damping_text(c, v);
+    out += sensitivities_text(r, v);
     for (const auto& note : r.notes) out += "  note: " + note + "\n";
   }
   return out;

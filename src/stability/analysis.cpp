@@ -7,7 +7,9 @@
 
 #include "ccflutter/core/error.hpp"
 #include "ccflutter/stability/crossings.hpp"
+#include "ccflutter/stability/mode_shape.hpp"
 #include "ccflutter/stability/root_locus.hpp"
+#include "ccflutter/stability/sensitivity.hpp"
 
 namespace ccflutter::stability {
 
@@ -77,7 +79,7 @@ CaseResult analyse_case(const CaseDefinition& c, std::shared_ptr<const Structura
   CaseResult r;
   r.units = c.units;
   try {
-    const AeroelasticModel model(c, std::move(structure));
+    const AeroelasticModel model(c, structure);
     const RootLocus locus(model, c.flight.velocities);
     fill_locus(locus, c.flight.speed_of_sound, r);
     CaseEvents events = find_events(locus, c.structural_damping, c.flight.speed_of_sound);
@@ -87,6 +89,8 @@ CaseResult analyse_case(const CaseDefinition& c, std::shared_ptr<const Structura
     r.min_damping = std::move(events.min_damping);
     add_notes(locus, r);
     r.notes.insert(r.notes.end(), events.notes.begin(), events.notes.end());
+    // The mode at each crossing, from its root at the refined crossing airspeed.
+    r.crossing_modes = CrossingModeFinder{locus, model}(r.crossings, r.notes);
     const ContinuationCounts all = locus.counts(), start = locus.start_counts();
     r.solver.knots = static_cast<int>(locus.knots().size());
     r.solver.start_steps = start.knots;
@@ -96,6 +100,15 @@ CaseResult analyse_case(const CaseDefinition& c, std::shared_ptr<const Structura
     r.solver.newton_solves = all.newton_solves;
     r.solver.event_evaluations = events.evaluations;
     r.solver.transitions = all.transitions;
+    if (!c.sensitivities.empty()) {
+      const RootQuery root = [&](int mode, double v) -> std::optional<RootGuess> {
+        const auto t = locus.at(locus.interval(v), mode, v, false);
+        if (!t) return std::nullopt;
+        return RootGuess{t->p, t->z};
+      };
+      r.sensitivities = compute_sensitivities({model, structure, r.mode_label, root, r.crossings,
+                                               r.min_damping, r.velocity, r.eigenvalue, locus.scale()});
+    }
   } catch (const std::exception& e) {
     r = CaseResult{};
     r.units = c.units;

@@ -21,6 +21,15 @@ CrossingKind crossing_kind_from_string(const std::string& s) {
   throw Error("unknown crossing kind '" + s + "'");
 }
 
+double CrossingMode::participation(int i) const {
+  const double total = modal.squaredNorm();
+  return total > 0 ? std::norm(modal(i)) / total : 0.0;
+}
+
 const char* to_string(CaseStatus s) { return s == CaseStatus::Ok ? "ok" : "failed"; }
+
+std::string sensitivity_quantity_units(const std::string& quantity, const std::string& velocity_units) {
+  return quantity == "least_damping" || quantity == "required_structural_damping" ? "1" : velocity_units;
+}
 
 }  // namespace ccflutter::stability

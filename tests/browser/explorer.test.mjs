@@ -235,6 +235,71 @@ for (const file of pages) {
       }
 
       if (truth.swept_keys.length >= 2) {
+        await t.test("the map's contour at a limit lies where the outcome meets it", async () => {
+          const [map0] = await plotData(page, "plot-map");
+          if (!map0 || !map0.cells.length) return; // points, not a filled map: no contour
+          await page.selectOption("#outcome-select", "mode:required_damping");
+          const info = await page.evaluate(() => {
+            const x = window.ccflutterExplorer, s = x.state, d = x.data;
+            return { mode: s.mode, sx: d.swept[s.mapX], sy: d.swept[s.mapY],
+              params: Object.fromEntries(d.cases.map((c) => [c.id, c.params])) };
+          });
+          const [map] = await plotData(page, "plot-map");
+          // Positions: a numeric parameter's value; a text one's category index (cell centre).
+          const pos = map.cells.map((c) => ({ id: c.meta.case,
+            x: info.sx.numeric ? info.params[c.meta.case][info.sx.key] : c.x,
+            y: info.sy.numeric ? info.params[c.meta.case][info.sy.key] : c.y,
+            v: truth.cases.find((k) => k.id === c.meta.case).required[info.mode] }));
+          const distinct = [...new Set(pos.map((p) => p.v).filter(Number.isFinite))].sort((a, b) => a - b);
+          if (distinct.length < 2) return;
+          const k = Math.floor((distinct.length - 1) / 2);
+          const limit = (distinct[k] + distinct[k + 1]) / 2;
+          await page.$eval("#map-limit", (e, v) => {
+            e.value = String(v);
+            e.dispatchEvent(new Event("change"));
+          }, limit);
+          const spec = await page.evaluate(() => {
+            const sp = window.ccflutterExplorer.charts["plot-map"][0].spec;
+            return { segments: sp.segments, hatch: sp.cells.map((c) => [c.meta.case, !!c.hatch]) };
+          });
+          // Expected: a point on every grid edge between neighbouring cases whose values
+          // straddle the limit, at the linear interpolation.
+          const xs = [...new Set(pos.map((p) => p.x))].sort((a, b) => a - b);
+          const ys = [...new Set(pos.map((p) => p.y))].sort((a, b) => a - b);
+          const at = (x, y) => pos.find((p) => p.x === x && p.y === y);
+          const want = [];
+          // The page contours only grid squares whose four corners hold a case: an edge gets a
+          // point when a square beside it is complete.
+          const full = (i, j) => i >= 0 && j >= 0 && i + 1 < xs.length && j + 1 < ys.length &&
+            [[i, j], [i + 1, j], [i, j + 1], [i + 1, j + 1]].every(([a, b]) =>
+              Number.isFinite((at(xs[a], ys[b]) || {}).v));
+          const edge = (a, b, squares) => {
+            if (a && b && squares.some(([i, j]) => full(i, j)) && (a.v < limit) !== (b.v < limit)) {
+              const t = (limit - a.v) / (b.v - a.v);
+              want.push([a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)]);
+            }
+          };
+          xs.forEach((x, i) => ys.forEach((y, j) => {
+            if (i + 1 < xs.length) edge(at(x, y), at(xs[i + 1], y), [[i, j - 1], [i, j]]);
+            if (j + 1 < ys.length) edge(at(x, y), at(x, ys[j + 1]), [[i - 1, j], [i, j]]);
+          }));
+          if (pos.length === xs.length * ys.length) // a complete grid: the limit splits it
+            assert.ok(want.length >= 2, "the limit splits the grid");
+          if (!want.length) return; // no complete square straddles the limit
+          const got = spec.segments[0].lines.flatMap((l) => [[l[0], l[1]], [l[2], l[3]]]);
+          const same = (p, q) => Math.abs(p[0] - q[0]) <= 1e-9 * (1 + Math.abs(q[0])) &&
+            Math.abs(p[1] - q[1]) <= 1e-9 * (1 + Math.abs(q[1]));
+          for (const w of want) assert.ok(got.some((g) => same(g, w)), `contour through ${w}`);
+          for (const g of got) assert.ok(want.some((w) => same(g, w)), `no stray point ${g}`);
+          // Required damping: the stable side is at or below the limit.
+          for (const [id, hatched] of spec.hatch)
+            assert.equal(hatched, pos.find((p) => p.id === id).v <= limit, `stable side of ${id}`);
+          await page.$eval("#map-limit", (e) => {
+            e.value = "";
+            e.dispatchEvent(new Event("change"));
+          });
+        });
+
         await t.test("a map click selects the matching case", async () => {
           const [map] = await plotData(page, "plot-map");
           assert.ok(map, "map drawn");
@@ -272,11 +337,14 @@ for (const file of pages) {
         });
       }
 
-      await t.test("mode shapes and sensitivities only where the file holds them", async () => {
+      await t.test("mode shapes (real and fixture) and sensitivities only where the file holds them", async () => {
         const withSens = truth.cases.filter((c) => c.sensitivities);
         const withShape = truth.cases.filter((c) => c.mode_shapes);
         assert.equal(await page.isVisible("#sensitivity-panel"), withSens.length > 0);
         assert.equal(await page.isVisible("#mode-shape-panel"), withShape.length > 0);
+        // Files this build wrote (not an older make paper's): every crossing has its mode.
+        if (process.env.FRESH === "1" && truth.cases.some((c) => c.crossings.length))
+          assert.ok(withShape.length > 0, "the engine's crossing modes reach the page");
         if (withSens.length) {
           await page.selectOption("#sens-case", { label: withSens[0].id });
           const [tornado] = await plotData(page, "plot-tornado");
@@ -298,7 +366,17 @@ for (const file of pages) {
           assert.equal(bending.x.length, file.station.length);
           bending.x.forEach((x, j) => assert.ok(close(x, file.station[j]) &&
             close(bending.y[j], file.bending_amplitude[j]), `mode shape point ${j}`));
-          assert.ok(bending.drawn >= 0.75, "bending amplitude drawn");
+          assert.ok(bending.drawn >= 0.75 || file.station.length === 1, "bending amplitude drawn");
+          const twist = charts[0].lines.find((l) => l.meta.what === "twist_amplitude");
+          twist.y.forEach((y, j) => assert.ok(close(y, file.twist_amplitude[j]), `twist point ${j}`));
+          const shown = await page.$$eval("#shape-participation tbody tr", (trs) =>
+            trs.map((tr) => [...tr.children].map((td) => td.textContent)));
+          const want = Object.entries(file.participation);
+          assert.equal(shown.length, want.length, "one participation row per retained mode");
+          shown.forEach(([m, pct], j) => {
+            assert.equal(m, want[j][0]);
+            assert.ok(Math.abs(parseFloat(pct) - 100 * want[j][1]) <= 0.051, `participation of ${m}`);
+          });
           assert.ok(charts.every((c) => c.xLabel.includes("(ft)") || c.xLabel.includes("(m)")),
             "span station with its unit");
         }

@@ -1,0 +1,349 @@
+// Sensitivities (SENSITIVITIES.md, stability/sensitivity.hpp): the pieces on problems with known
+// answers, and every derivative kind against central finite differences of whole analyses (the
+// modes recomputed) on the baseline aircraft with high blowing and on the Goland wing.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "ccflutter/stability/analysis.hpp"
+#include "ccflutter/stability/sensitivity.hpp"
+#include "ccflutter/stability/tracking.hpp"
+#include "ccflutter/study/config.hpp"
+#include "ccflutter/study/study.hpp"
+
+using namespace ccflutter;
+using stability::Sensitivity;
+
+namespace {
+
+using Complex = std::complex<double>;
+
+/// A modal system with T(p) = p^2 I + K (no damping, no aerodynamic states).
+stability::ModalSystem undamped(const Eigen::MatrixXd& K) {
+  stability::ModalSystem s;
+  const auto n = K.rows();
+  s.M = Eigen::MatrixXd::Identity(n, n);
+  s.C = Eigen::MatrixXd::Zero(n, n);
+  s.K = K;
+  s.F = Eigen::MatrixXd::Zero(n, 0);
+  s.A = Eigen::MatrixXd::Zero(0, 0);
+  s.G1 = Eigen::MatrixXd::Zero(0, n);
+  s.G2 = Eigen::MatrixXd::Zero(0, n);
+  return s;
+}
+
+/// A modal system with one aerodynamic lag state per mode: T(p) = p^2 M + p C + K - F diag(1/(p - l)) (G1 + p G2).
+stability::ModalSystem lagged(double theta) {
+  stability::ModalSystem s;
+  s.M = (Eigen::MatrixXd(2, 2) << 1.0, 0.1, 0.1, 2.0).finished();
+  s.C = (Eigen::MatrixXd(2, 2) << 0.3, -0.2, 0.4, 0.1).finished();
+  s.K = (Eigen::MatrixXd(2, 2) << 4.0 + theta, 1.0, -2.0 * theta, 9.0).finished();
+  s.F = (Eigen::MatrixXd(2, 2) << 0.5, 0.1, -0.3, 0.7).finished();
+  s.A = (Eigen::MatrixXd(2, 2) << -1.5, 0.0, 0.0, -4.0).finished();
+  s.G1 = (Eigen::MatrixXd(2, 2) << 1.0, theta, 0.2, -0.5).finished();
+  s.G2 = (Eigen::MatrixXd(2, 2) << 0.1, 0.0, 0.3 * theta, 0.2).finished();
+  return s;
+}
+
+/// All roots of a lagged system from its first-order state matrix (for the reference).
+std::vector<Complex> state_roots(const stability::ModalSystem& s) {
+  const Eigen::MatrixXd A = stability::AeroelasticModel::state_matrix(s);
+  Eigen::EigenSolver<Eigen::MatrixXd> es(A);
+  std::vector<Complex> out;
+  for (int k = 0; k < A.rows(); ++k) out.push_back(es.eigenvalues()(k));
+  return out;
+}
+
+Complex nearest(const std::vector<Complex>& roots, Complex p) {
+  Complex best = roots.front();
+  for (const auto& r : roots)
+    if (std::abs(r - p) < std::abs(best - p)) best = r;
+  return best;
+}
+
+}  // namespace
+
+stability::RationalForm form_of(const stability::ModalSystem& s) {
+  return stability::rational_form(s, std::nullopt, 0.0);
+}
+
+stability::RootPoint root_near(const stability::ModalSystem& s, Complex guess) {
+  return stability::solve_root(form_of(s), guess, Eigen::VectorXcd::Ones(s.M.rows()), 1.0);
+}
+
+TEST_CASE("solve_root finds the roots of the state matrix with left and right vectors", "[sensitivity]") {
+  const auto s = lagged(0.3);
+  const auto form = form_of(s);
+  for (const Complex r : state_roots(s)) {
+    if (r.imag() < 0) continue;
+    const auto root = root_near(s, r + Complex(1e-3, 1e-3));
+    REQUIRE(root.converged);
+    CHECK(std::abs(root.p - r) < 1e-10 * std::abs(r));
+    const Eigen::MatrixXcd T = stability::form_at(form, root.p);
+    CHECK((T * root.z).norm() < 1e-12 * T.norm());
+    CHECK((root.y.adjoint() * T).norm() < 1e-12 * T.norm() * root.y.norm());
+  }
+}
+
+TEST_CASE("the eigenvalue derivative -(y^H T_theta z)/(y^H T_p z) equals the root's motion", "[sensitivity]") {
+  const double theta = 0.3, h = 1e-6;
+  int checked = 0;
+  for (const Complex r : state_roots(lagged(theta))) {
+    if (r.imag() < 0) continue;
+    const auto root = root_near(lagged(theta), r);
+    REQUIRE(root.converged);
+    const Eigen::MatrixXcd D = (stability::form_at(form_of(lagged(theta + h)), root.p) -
+                                stability::form_at(form_of(lagged(theta - h)), root.p)) / (2 * h);
+    const Complex analytic = stability::eigenvalue_derivative(root, D);
+    // Reference: the eigenvalues of the state matrices at theta +- H, matched by distance.
+    const double H = 1e-4;
+    const Complex fd = (nearest(state_roots(lagged(theta + H)), r) -
+                        nearest(state_roots(lagged(theta - H)), r)) / (2 * H);
+    INFO("root " << r << " analytic " << analytic << " fd " << fd);
+    CHECK(std::abs(analytic - fd) < 1e-6 * std::abs(fd));
+    // The damping derivative follows from dp.
+    const double dz = stability::damping_derivative(root.p, analytic);
+    const double zfd = (stability::damping_ratio(nearest(state_roots(lagged(theta + H)), r)) -
+                        stability::damping_ratio(nearest(state_roots(lagged(theta - H)), r))) / (2 * H);
+    CHECK(std::abs(dz - zfd) < 1e-6 * std::abs(zfd) + 1e-12);
+    ++checked;
+  }
+  CHECK(checked >= 2);
+}
+
+TEST_CASE("repeated roots are recognised, never differentiated", "[sensitivity]") {
+  // K = [[1, a], [-a, 4]]: eigenvalues of K are 2.5 +- sqrt(2.25 - a^2); at a = 1.5 they meet in a
+  // Jordan block and p = i sqrt(2.5) is a defective double root (frequency coalescence).
+  const auto K = [](double a) { return (Eigen::MatrixXd(2, 2) << 1.0, a, -a, 4.0).finished(); };
+  const Complex p0(0.0, std::sqrt(2.5));
+  const auto jordan = root_near(undamped(K(1.5)), p0 + Complex(0, 1e-3));
+  CHECK((jordan.repeated || (jordan.converged && jordan.separation < stability::kRepeatedRootSeparation)));
+  // Nearly coalescing (a just below 1.5): simple in exact arithmetic, but its derivative is of
+  // order 1 / sqrt(2.25 - a^2): reported as repeated below the separation threshold.
+  const auto near = root_near(undamped(K(1.5 - 1e-14)), p0 + Complex(0, 1e-3));
+  CHECK((near.repeated || near.separation < stability::kRepeatedRootSeparation));
+  // Well apart (a = 0.5): a simple root with a separation of order 1.
+  const auto simple = root_near(undamped(K(0.5)), Complex(0, 1.1));
+  REQUIRE(simple.converged);
+  CHECK(!simple.repeated);
+  CHECK(simple.separation > 0.1);
+}
+
+namespace {
+
+const char* kHighBlowingMap = "{schedule: constant_pressure_ratio, cmu_mach2: 0.004}";
+
+study::Value config_tree(const std::string& name) {
+  study::Value tree = study::load_yaml_file(std::string(CCFLUTTER_SOURCE_DIR) + "/configs/" + name + ".yaml");
+  if (name == "baseline") study::set_path(tree, "wing.blowing", study::parse_yaml(kHighBlowingMap, "test"));
+  return tree;
+}
+
+study::InputCache& cache() {
+  static study::InputCache c;
+  return c;
+}
+
+stability::CaseDefinition definition(study::Value tree, const std::vector<std::string>& keys) {
+  study::Value list = study::Value::sequence();
+  for (const auto& k : keys) list.push_back(study::Value::scalar(k));
+  study::set_path(tree, "analysis.sensitivities", list);
+  return study::parse_case_config(tree, cache()).definition;
+}
+
+/// The whole analysis with `key` set to `x`, asked for the sensitivities to `key` only: its rows
+/// hold the events as refined for differentiation (quantity_value), the reference's values.
+stability::CaseResult analyse_at(study::Value tree, const std::string& key, double x) {
+  study::set_path(tree, key, study::Value::number(x));
+  const auto r = stability::analyse_case(definition(tree, {key}));
+  REQUIRE(r.status == stability::CaseStatus::Ok);
+  return r;
+}
+
+/// The rows of one parameter, in event order.
+std::vector<Sensitivity> rows_of(const stability::CaseResult& r, const std::string& key) {
+  std::vector<Sensitivity> out;
+  for (const auto& s : r.sensitivities)
+    if (s.parameter == key) out.push_back(s);
+  return out;
+}
+
+struct Agreement {
+  std::string key, quantity, mode;
+  double analytic, reference, relative, normalised, step, y, theta;
+  std::string status;
+};
+
+/// Every ok row of `key` against the fourth-order central difference of the refined events of
+/// whole analyses at theta +- H, +- 2H (modes recomputed); H relative `relative_step`, or a
+/// quarter of it, and so on, for a crossing whose stencil crosses a grid line of the airfoil data
+/// (there the event has no derivative).
+std::vector<Agreement> compare_with_whole_analyses(const std::string& config, const std::string& key,
+                                                   const stability::CaseResult& analytic,
+                                                   double relative_step) {
+  const study::Value tree = config_tree(config);
+  const double theta = *study::find_path(tree, key)->as_number();
+  const auto base = study::parse_case_config(tree, cache()).definition;
+  const auto rows = rows_of(analytic, key);
+  std::vector<Agreement> out;
+  std::vector<bool> done(rows.size(), false);
+  for (std::size_t i = 0; i < rows.size(); ++i) done[i] = rows[i].status != "ok";
+  double H = relative_step * (theta != 0 ? std::abs(theta) : 1.0);
+  for (int attempt = 0; attempt < 4; ++attempt, H /= 4) {
+    std::vector<std::vector<Sensitivity>> at;
+    std::vector<stability::CaseDefinition> defs;
+    for (const double o : {-2 * H, -H, H, 2 * H}) {
+      at.push_back(rows_of(analyse_at(tree, key, theta + o), key));
+      study::Value t = tree;
+      study::set_path(t, key, study::Value::number(theta + o));
+      defs.push_back(study::parse_case_config(t, cache()).definition);
+      REQUIRE(at.back().size() == rows.size());
+    }
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const auto& r = rows[i];
+      for (const auto& a : at) REQUIRE((a[i].quantity == r.quantity && a[i].mode == r.mode));
+      if (r.status != "ok" || done[i]) continue;
+      // An event crossing a table grid line between the stencil points has no derivative there
+      // (a corner minimum sits on one and moves with it: no check).
+      const bool corner = stability::smooth_half_width(base, r.event_velocity, 1e-6 * r.event_velocity) == 0.0;
+      bool straddles = false;
+      if (!corner)
+        for (std::size_t k = 0; k < 4; ++k)
+          straddles = straddles || stability::aero_piece(defs[k], at[k][i].event_velocity) !=
+                                       stability::aero_piece(base, r.event_velocity);
+      if (straddles) continue;
+      done[i] = true;
+      const double y[4] = {at[0][i].quantity_value, at[1][i].quantity_value,
+                           at[2][i].quantity_value, at[3][i].quantity_value};
+      const double reference = (8 * (y[2] - y[1]) - (y[3] - y[0])) / (12 * H);
+      const double rel = std::abs(r.derivative - reference) / std::max(std::abs(reference), 1e-300);
+      out.push_back({key, r.quantity, r.mode, r.derivative, reference, rel, r.normalised, H,
+                     r.quantity_value, theta, r.status});
+    }
+    if (std::all_of(done.begin(), done.end(), [](bool b) { return b; })) break;
+  }
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    if (rows[i].status == "ok" && !done[i])
+      FAIL("every finite-difference stencil of " << key << " -> " << rows[i].quantity << " ("
+                                                 << rows[i].mode << ") crosses a table grid line");
+  return out;
+}
+
+void report(const std::vector<Agreement>& all) {
+  if (!std::getenv("CCFLUTTER_SENSITIVITY_REPORT")) return;
+  for (const auto& a : all)
+    fmt::print("{:<24} {:<28} {:<3} analytic {:>14.8g} fd {:>14.8g} rel {:9.2e} normalised {:10.4g} H {:.3g}\n",
+               a.key, a.quantity, a.mode, a.analytic, a.reference, a.relative, a.normalised, a.step);
+}
+
+/// Relative 1e-5 where the derivative matters (|theta/y dy/dtheta| >= 1e-4, theta taken as 1
+/// where it is 0); below that the reference itself is at its noise floor (the events of whole
+/// analyses are refined to about 1e-10 relative): absolute 1e-9 of the scale |y / theta|.
+///
+/// Known shortfall (issue 16 acceptance not met there): the location of an interior minimum is
+/// -zeta_Vtheta / zeta_VV, two second derivatives of a damping curve that is flat at its minimum
+/// (the 1T minimum of the baseline aircraft at 73 ft/s: zeta changes by 3e-7 over +-1.5 ft/s),
+/// and both the analytic value and the finite difference of whole analyses lose digits to
+/// rounding there: they agree to 2e-3 relative (measured: docs/SENSITIVITIES.md), checked to
+/// 3e-3; below |normalised| 1e-4, to 1e-5 of |y / theta|.
+void check_agreement(const std::vector<Agreement>& all) {
+  for (const auto& a : all) {
+    INFO(a.key << " -> " << a.quantity << " (" << a.mode << "): analytic " << a.analytic
+                << ", finite difference " << a.reference << " (H " << a.step << "), relative "
+                << a.relative);
+    const double scale = std::abs(a.y) / (a.theta != 0 ? std::abs(a.theta) : 1.0);
+    const bool location = a.quantity == "least_damping_velocity";
+    if (std::abs(a.analytic) >= 1e-4 * scale) {
+      CHECK(a.relative <= (location ? 3e-3 : 1e-5));
+    } else {
+      CHECK(std::abs(a.analytic - a.reference) <= (location ? 1e-5 : 1e-9) * scale);
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("baseline aircraft, high blowing: every derivative equals finite differences of whole analyses", "[sensitivity][whole]") {
+  const std::vector<std::string> keys = {"wing.EI", "wing.GJ", "fuselage.pitch_inertia",
+                                         "wing.root_offset", "wing.sweep", "wing.blowing.cmu_mach2"};
+  const auto r = stability::analyse_case(definition(config_tree("baseline"), keys));
+  REQUIRE(r.status == stability::CaseStatus::Ok);
+  std::vector<Agreement> all;
+  for (const auto& k : keys) {
+    const auto a = compare_with_whole_analyses("baseline", k, r, 1e-2);
+    all.insert(all.end(), a.begin(), a.end());
+  }
+  report(all);
+  check_agreement(all);
+  // The worked example (docs/SENSITIVITIES.md) has every 1B row it quotes.
+  for (const auto& s : r.sensitivities)
+    if (s.mode == "1B" && (s.quantity == "flutter_recovery" || s.quantity == "least_damping" ||
+                           s.quantity == "required_structural_damping")) {
+      INFO(s.parameter << " -> " << s.quantity);
+      CHECK(s.status == "ok");
+    }
+  // Every derivative kind is checked: crossings, least damping and where, required damping.
+  for (const char* q : {"flutter_recovery", "flutter_onset", "divergence_recovery", "least_damping",
+                        "least_damping_velocity", "required_structural_damping"})
+    CHECK(std::any_of(all.begin(), all.end(), [&](const Agreement& a) { return a.quantity == q; }));
+}
+
+TEST_CASE("Goland wing: derivatives to EI and GJ equal finite differences of whole analyses", "[sensitivity][whole]") {
+  const std::vector<std::string> keys = {"wing.EI", "wing.GJ"};
+  const auto r = stability::analyse_case(definition(config_tree("goland"), keys));
+  REQUIRE(r.status == stability::CaseStatus::Ok);
+  std::vector<Agreement> all;
+  for (const auto& k : keys) {
+    const auto a = compare_with_whole_analyses("goland", k, r, 1e-3);
+    all.insert(all.end(), a.begin(), a.end());
+  }
+  report(all);
+  check_agreement(all);
+  CHECK(std::any_of(all.begin(), all.end(), [](const Agreement& a) { return a.quantity == "flutter_onset"; }));
+  CHECK(std::any_of(all.begin(), all.end(), [](const Agreement& a) { return a.quantity == "required_structural_damping"; }));
+}
+
+TEST_CASE("analysis.sensitivities: bad entries are located input errors", "[sensitivity]") {
+  const auto problems = [](const std::string& list) {
+    study::Value tree = config_tree("goland");
+    study::set_path(tree, "analysis.sensitivities", study::parse_yaml(list, "test.yaml"));
+    std::string out;
+    try {
+      (void)study::parse_case_config(tree, cache());
+    } catch (const InputError& e) {
+      for (const auto& d : e.diagnostics()) out += d.key_path + ": " + d.message + "\n";
+    }
+    return out;
+  };
+  using Catch::Matchers::Contains;
+  CHECK_THAT(problems("[wing.EI, wing.EI]"), Contains("analysis.sensitivities[1]") && Contains("listed twice"));
+  CHECK_THAT(problems("[wing.elements]"), Contains("not a continuous physical parameter"));
+  CHECK_THAT(problems("[tail.area]"), Contains("not set in this case"));
+  CHECK_THAT(problems("wing.EI"), Contains("must be a list"));
+  CHECK_THAT(problems("[aero.model]"), Contains("not a number"));
+  CHECK(problems("[wing.EI, wing.GJ]").empty());
+}
+
+TEST_CASE("a parameter at a bound gets a forward stencil", "[sensitivity]") {
+  study::Value tree = config_tree("goland");
+  study::set_path(tree, "wing.structural_damping", study::Value::number(0.0));
+  const auto c = definition(tree, {"wing.structural_damping"});
+  REQUIRE(c.sensitivities.size() == 1);
+  const auto& p = c.sensitivities.front();
+  CHECK(p.stencil.size() == 3);  // theta, theta + h, theta + 2h: theta - h < 0 is not a valid config
+  CHECK(p.step > 0);
+  // The flutter speed moves with zeta_s (g = zeta + zeta_s): more damping, later flutter.
+  const auto r = stability::analyse_case(c);
+  REQUIRE(r.status == stability::CaseStatus::Ok);
+  bool onset = false;
+  for (const auto& s : r.sensitivities)
+    if (s.quantity == "flutter_onset" && s.status == "ok") {
+      onset = true;
+      CHECK(s.derivative > 0);
+    }
+  CHECK(onset);
+}
