@@ -278,7 +278,7 @@ int run(const RunArgs& a, const std::string& command_line) {
     std::cerr << std::flush;
     std::_Exit(problem.empty() ? kInterrupted : kInternalError);
   }
-  if (report.interrupted) return kInterrupted;
+  if (report.interrupted || stop_flag().load()) return kInterrupted;
   return report.failed > 0 ? kCasesFailed : kOk;
 }
 

@@ -145,8 +145,9 @@ TEST_CASE("a search study answers SIGINT and SIGTERM between and inside its roun
   // cases in progress, the file holds the evaluations done with complete = false.
   const auto dir = temp_dir("robust_search_signals");
   const std::string study = kRepo + "/tests/data/robust/search_cheap.yaml";
-  // a denser airspeed grid: a few seconds in all, rounds of a fraction of a second
-  const std::string dense = "flight.velocity={start: 80, stop: 1000, num: 1000}";
+  // a denser airspeed grid: a few seconds in all (0.6 s with 1000 airspeeds once the per-case
+  // cost came down: too short for the later signal), rounds of a fraction of a second
+  const std::string dense = "flight.velocity={start: 80, stop: 1000, num: 5000}";
   const std::string cache = (dir / "cache").string();
   int index = 0;
   for (const int sig : {SIGINT, SIGTERM}) {

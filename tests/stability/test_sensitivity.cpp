@@ -3,6 +3,7 @@
 // modes recomputed) on the baseline aircraft with high blowing and on the Goland wing.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <map>
@@ -10,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "ccflutter/stability/analysis.hpp"
+#include "ccflutter/stability/crossings.hpp"
 #include "ccflutter/stability/sensitivity.hpp"
 #include "ccflutter/stability/tracking.hpp"
 #include "ccflutter/study/config.hpp"
@@ -241,8 +243,11 @@ void report(const std::vector<Agreement>& all) {
 }
 
 /// Relative 1e-5 where the derivative matters (|theta/y dy/dtheta| >= 1e-4, theta taken as 1
-/// where it is 0); below that the reference itself is at its noise floor (the events of whole
-/// analyses are refined to about 1e-10 relative): absolute 1e-9 of the scale |y / theta|.
+/// where it is 0); below that the reference itself is at its noise floor: the events of whole
+/// analyses are refined to kCrossingTolerance (1e-10) relative, so the 4th-order difference
+/// (1, -8, 8, -1)/(12 H) of four of them is uncertain by up to 1.5 kCrossingTolerance |y| / H
+/// (with H = 1e-2 theta: 1.5e-8 of |y / theta|). Checked to that resolution, or to 1e-9 of
+/// |y / theta| where that is larger.
 ///
 /// Known shortfall (issue 16 acceptance not met there): the location of an interior minimum is
 /// -zeta_Vtheta / zeta_VV, two second derivatives of a damping curve that is flat at its minimum
@@ -260,7 +265,8 @@ void check_agreement(const std::vector<Agreement>& all) {
     if (std::abs(a.analytic) >= 1e-4 * scale) {
       CHECK(a.relative <= (location ? 3e-3 : 1e-5));
     } else {
-      CHECK(std::abs(a.analytic - a.reference) <= (location ? 1e-5 : 1e-9) * scale);
+      const double resolution = 1.5 * stability::kCrossingTolerance * std::abs(a.y) / a.step;
+      CHECK(std::abs(a.analytic - a.reference) <= std::max((location ? 1e-5 : 1e-9) * scale, resolution));
     }
   }
 }
