@@ -42,6 +42,7 @@
     focus: null, outcome: null, trendX: 0, trendGroup: "auto", mapX: 0, mapY: 1, shape: 0,
     limit: null, stable: null,
     sensCase: null,
+    sensOutcome: "",  // tornado: one outcome (quantity and mode), "" all
   };
 
   // ------------------------------------------------------------------------------------------
@@ -1238,9 +1239,20 @@
     select.replaceChildren(...withSens.map((p) => el("option", { value: p, text: cases[p].id })));
     select.value = String(state.sensCase);
     const c = cases[state.sensCase];
-    const rows = c.sensitivities.filter((r) => isNum(r.normalised))
+    // Only derivatives the engine could form (status ok, where the file has a status column):
+    // a row fixed at a sweep end, on a table grid line or at a repeated root is no bar.
+    const usable = c.sensitivities.filter((r) => isNum(r.normalised) &&
+      (r.status === undefined || r.status === "ok"));
+    const outcome = (r) => `${r.quantity}${r.mode ? ` (${r.mode})` : ""}`;
+    const outcomes = [...new Set(usable.map(outcome))];
+    const pick = $("sens-outcome");
+    pick.replaceChildren(el("option", { value: "", text: "all outcomes" }),
+      ...outcomes.map((o) => el("option", { value: o, text: o })));
+    if (!outcomes.includes(state.sensOutcome)) state.sensOutcome = "";
+    pick.value = state.sensOutcome;
+    const rows = usable.filter((r) => !state.sensOutcome || outcome(r) === state.sensOutcome)
       .sort((a, b) => Math.abs(a.normalised) - Math.abs(b.normalised));
-    const label = (r) => `${r.parameter} \u2192 ${r.quantity}${r.mode ? ` (${r.mode})` : ""}`;
+    const label = (r) => `${r.parameter} \u2192 ${outcome(r)}`;
     const xs = rows.map((r) => r.normalised);
     renderInto("plot-tornado", (host, add) => {
       add(host, { title: `Normalised sensitivities of ${c.id}`, height: 90 + 24 * rows.length,
@@ -1421,6 +1433,10 @@
     });
     $("sens-case").addEventListener("change", (e) => {
       state.sensCase = Number(e.target.value);
+      renderTornado();
+    });
+    $("sens-outcome").addEventListener("change", (e) => {
+      state.sensOutcome = e.target.value;
       renderTornado();
     });
     let resize = null; // charts take their width when drawn: redraw after a resize

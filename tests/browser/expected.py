@@ -46,8 +46,11 @@ def case_truth(g):
         c["frequency"][m] = floats(g["frequency"][:, j])
         c["real"][m] = [bool(x) for x in (eig[:, j].imag == 0.0)]
     if "sensitivities" in g:
-        c["sensitivities"] = [{"parameter": text(r["parameter"]), "normalised": float(r["normalised"])}
-                              for r in g["sensitivities"][()]]
+        t = g["sensitivities"][()]
+        ok = lambda r: "status" not in t.dtype.names or text(r["status"]) == "ok"
+        c["sensitivities"] = [{"parameter": text(r["parameter"]), "normalised": float(r["normalised"]),
+                               "outcome": "%s (%s)" % (text(r["quantity"]), text(r["mode"]))}
+                              for r in t if ok(r) and np.isfinite(r["normalised"])]
     if "crossing_modes" in g:
         shapes = sorted(g["crossing_modes"].values(),
                         key=lambda s: int(s.attrs.get("crossing", 0)))

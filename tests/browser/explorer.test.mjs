@@ -356,6 +356,13 @@ for (const file of pages) {
             .spec.cells.map((c) => (c.x0 < 0 ? c.x0 : c.x1)));
           assert.deepEqual(got, want, "bar lengths are the normalised sensitivities");
           assert.ok(tornado.xLabel.includes("(1)"), "tornado axis unit");
+          // One outcome: only its bars.
+          const one = withSens[0].sensitivities[0].outcome;
+          await page.selectOption("#sens-outcome", { value: one });
+          const [only] = await plotData(page, "plot-tornado");
+          assert.equal(only.cells.length, withSens[0].sensitivities.filter((r) => r.outcome === one).length,
+            "the outcome selector keeps that outcome's bars");
+          await page.selectOption("#sens-outcome", { value: "" });
         }
         if (withShape.length) {
           await page.click(`#outcome-table tr[data-case="${withShape[0].id}"] td:nth-child(2)`);

@@ -21,11 +21,13 @@ def main():
     shutil.copy(src, out)
     with h5py.File(out, "r+") as f:
         g = sorted(f["cases"].values(), key=lambda g: int(g.attrs["index"]))[0]
-        rows = np.array([(b"wing.GJ", b"flutter_onset", b"1B", 1.2e-5, 0.35),
-                         (b"fuselage.pitch_inertia", b"flutter_onset", b"1B", -2.0e-3, -0.8),
-                         (b"wing.EI", b"required_damping", b"1B", 4.0e-9, 0.05)],
+        # The last row is one the engine could not differentiate (status, NaN): no bar.
+        rows = np.array([(b"wing.GJ", b"flutter_onset", b"1B", 1.2e-5, 0.35, b"ok"),
+                         (b"fuselage.pitch_inertia", b"flutter_onset", b"1B", -2.0e-3, -0.8, b"ok"),
+                         (b"wing.EI", b"required_damping", b"1B", 4.0e-9, 0.05, b"ok"),
+                         (b"wing.sweep", b"flutter_onset", b"1B", np.nan, np.nan, b"sweep_end")],
                         dtype=[("parameter", "S32"), ("quantity", "S32"), ("mode", "S4"),
-                               ("value", "f8"), ("normalised", "f8")])
+                               ("value", "f8"), ("normalised", "f8"), ("status", "S16")])
         d = g.create_dataset("sensitivities", data=rows)
         d.attrs["fixture"] = FIXTURE
         if "crossing_modes" in g:  # the real shapes of the run: replaced by the made-up one
