@@ -84,7 +84,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   const std::string messages = err.str();
   const bool contract_code = code == 0 || code == 1 || code == 2 || code == 3 || code == 130;
-  if (!contract_code || messages.find("internal error") != std::string::npos) {
+  // An internal error is the line app.cpp starts with "ccflutter: internal error:"; the words
+  // alone may be an echo of the fuzzed arguments ("not expected: buinternal errorild...").
+  const std::string internal = "ccflutter: internal error:";
+  const bool internal_error = messages.rfind(internal, 0) == 0 ||
+                              messages.find("\n" + internal) != std::string::npos;
+  if (!contract_code || internal_error) {
     std::fprintf(stderr, "ccflutter exit code %d for:", code);
     for (const auto& a : args) std::fprintf(stderr, " [%s]", a.c_str());
     std::fprintf(stderr, "\n%s\n", messages.c_str());
