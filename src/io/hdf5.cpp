@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <functional>
@@ -949,10 +951,14 @@ std::string File::close_to_image(std::size_t room) {
   return image;
 }
 
-File File::open_image(const std::string& name, const std::string& bytes) {
+File File::open_image(const std::string& name, const std::string& bytes, bool writable) {
   silence_hdf5();
   if (bytes.size() < 8 || bytes.empty()) throw IoError(fmt::format("{}: not an HDF5 file", name));
   Handle fapl = make_plist(H5P_FILE_ACCESS);
+  if (writable) {  // what is added is written as File::create would
+    H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18);
+    H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG);
+  }
   if (H5Pset_fapl_core(fapl.get(), std::size_t{1} << 16, 0) < 0 ||
       H5Pset_file_image(fapl.get(), const_cast<char*>(bytes.data()), bytes.size()) < 0)
     fail_file(name, "cannot hand the file image to HDF5");
@@ -960,9 +966,98 @@ File File::open_image(const std::string& name, const std::string& bytes) {
   // of one name for the same file: each image gets its own name that no file can have.
   static std::atomic<unsigned long> images{0};
   const std::string image_name = fmt::format("/proc/self/ccflutter-image-{}", images++);
-  Handle f(H5Fopen(image_name.c_str(), H5F_ACC_RDONLY, fapl.get()));
+  Handle f(H5Fopen(image_name.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, fapl.get()));
   if (!f) fail_file(name, "cannot open HDF5 file");
   return File(std::move(f), name, "/");
+}
+
+// ------------------------------------------------------------------ images opened in place
+
+ImageBuffer::ImageBuffer(std::size_t size) : data_(static_cast<char*>(std::malloc(std::max<std::size_t>(size, 1)))), size_(size) {
+  if (!data_) throw std::bad_alloc();
+}
+ImageBuffer::~ImageBuffer() { std::free(data_); }
+ImageBuffer::ImageBuffer(ImageBuffer&& other) noexcept
+    : data_(std::exchange(other.data_, nullptr)), size_(std::exchange(other.size_, 0)) {}
+ImageBuffer& ImageBuffer::operator=(ImageBuffer&& other) noexcept {
+  if (this != &other) {
+    std::free(data_);
+    data_ = std::exchange(other.data_, nullptr);
+    size_ = std::exchange(other.size_, 0);
+  }
+  return *this;
+}
+
+namespace {
+
+// HDF5's file image callbacks (H5Pset_file_image_callbacks) that hand the core driver the
+// caller's buffer instead of copies: the property lists and the open file all use `data`; a
+// growing file reallocs it; nothing is freed by HDF5 (the ImageBuffer owns it).
+struct InPlace {
+  char** data;
+  std::size_t* size;
+};
+
+void* in_place_malloc(std::size_t, H5FD_file_image_op_t, void* udata) {
+  return *static_cast<InPlace*>(udata)->data;
+}
+void* in_place_memcpy(void* dest, const void* src, std::size_t size, H5FD_file_image_op_t, void*) {
+  if (dest != src) std::memcpy(dest, src, size);  // never: every buffer is the same one
+  return dest;
+}
+void* in_place_realloc(void* ptr, std::size_t size, H5FD_file_image_op_t, void* udata) {
+  auto* u = static_cast<InPlace*>(udata);
+  void* grown = std::realloc(ptr, std::max<std::size_t>(size, 1));
+  if (!grown) return nullptr;
+  *u->data = static_cast<char*>(grown);
+  *u->size = size;
+  return grown;
+}
+herr_t in_place_free(void*, H5FD_file_image_op_t, void*) { return 0; }
+void* in_place_udata_copy(void* udata) { return udata; }
+herr_t in_place_udata_free(void*) { return 0; }
+
+}  // namespace
+
+File File::open_in_place(const std::string& name, ImageBuffer& image) {
+  silence_hdf5();
+  if (image.size() < 8) throw IoError(fmt::format("{}: not an HDF5 file", name));
+  // The callbacks' data must live as long as the file: kept with the image's pointers.
+  static thread_local InPlace udata;
+  udata = InPlace{&image.data_, &image.size_};
+  H5FD_file_image_callbacks_t callbacks{in_place_malloc,   in_place_memcpy,     in_place_realloc,
+                                        in_place_free,     in_place_udata_copy, in_place_udata_free,
+                                        &udata};
+  Handle fapl = make_plist(H5P_FILE_ACCESS);
+  H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18);  // as File::create
+  H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG);
+  if (H5Pset_fapl_core(fapl.get(), std::size_t{1} << 16, 0) < 0 ||
+      H5Pset_file_image_callbacks(fapl.get(), &callbacks) < 0 ||
+      H5Pset_file_image(fapl.get(), image.data(), image.size()) < 0)
+    fail_file(name, "cannot hand the file image to HDF5");
+  static std::atomic<unsigned long> images{0};
+  const std::string image_name = fmt::format("/proc/self/ccflutter-in-place-{}", images++);
+  Handle f(H5Fopen(image_name.c_str(), H5F_ACC_RDWR, fapl.get()));
+  if (!f) fail_file(name, "cannot open HDF5 file");
+  return File(std::move(f), name, "/");
+}
+
+void File::close_in_place(ImageBuffer& image) {
+  close();
+  // The file ends at the end-of-file address of its superblock (version 2 or 3: signature 8,
+  // version, offset size, length size, flags, then base, extension and end-of-file addresses;
+  // HDF5 writes the last as an absolute address); the core driver's buffer may be longer.
+  const char* data = image.data();
+  std::size_t at = 0;
+  while (at + 48 <= image.size() && std::memcmp(data + at, "\x89HDF\r\n\x1a\n", 8) != 0)
+    at = at == 0 ? 512 : at * 2;  // where HDF5 looks for a superblock
+  if (at + 48 > image.size() || (data[at + 8] != 2 && data[at + 8] != 3) || data[at + 9] != 8)
+    fail_file(file_, "the image has no version 2 superblock with 8-byte addresses");
+  std::uint64_t eof = 0;
+  for (int j = 0; j < 8; ++j)
+    eof |= static_cast<std::uint64_t>(static_cast<unsigned char>(data[at + 28 + j])) << (8 * j);
+  if (eof > image.size() || eof < at) fail_file(file_, "the image is shorter than its superblock says");
+  image.size_ = static_cast<std::size_t>(eof);
 }
 
 void File::close() {

@@ -755,7 +755,7 @@ std::string digest_from(const ReadableFile& f, std::uint64_t from) {
 // Open `path` for reading after its checks: the file's type, then the seal's size (before
 // reading anything else), then its digest. A sealed file of up to kMaxInMemory bytes is read
 // once and parsed from memory. `seal_required`: an unsealed file is refused (case entries).
-h5::File open_checked(const std::string& path, bool seal_required) {
+h5::File open_checked(const std::string& path, bool seal_required, std::string* kept = nullptr) {
   std::error_code ec;
   const auto type = std::filesystem::status(path, ec).type();
   if (type == std::filesystem::file_type::not_found)
@@ -787,14 +787,17 @@ h5::File open_checked(const std::string& path, bool seal_required) {
   }
   if (actual != seal->digest)
     damaged(path, fmt::format("checksum sha256:{} sealed, content has sha256:{}", seal->digest, actual));
-  return bytes.empty() ? h5::File::open(path) : h5::File::open_image(path, bytes);
+  if (bytes.empty()) return h5::File::open(path);
+  h5::File parsed = h5::File::open_image(path, bytes);
+  if (kept) *kept = std::move(bytes);
+  return parsed;
 }
 
 // Build the file in memory through `body`, seal it, and write it atomically (temporary in the
 // same folder, fsync, rename): a crash never leaves a truncated file under the final name, and
 // every write error (a full disk) is an IoError naming the file, never a crash in libhdf5.
-void atomic_write(const std::string& path, const std::function<void(const h5::File&)>& body,
-                  std::size_t expected_bytes, Durability durability) {
+std::string sealed_image(const std::string& path, const std::function<void(const h5::File&)>& body,
+                         std::size_t expected_bytes) {
   std::string file;
   {
     h5::File f = h5::File::create_in_memory(path, kUserBlock,
@@ -803,7 +806,12 @@ void atomic_write(const std::string& path, const std::function<void(const h5::Fi
     file = f.close_to_image(kUserBlock);
   }
   seal_in_place(file);
-  write_file_atomically(path, file, durability);
+  return file;
+}
+
+void atomic_write(const std::string& path, const std::function<void(const h5::File&)>& body,
+                  std::size_t expected_bytes, Durability durability) {
+  write_file_atomically(path, sealed_image(path, body, expected_bytes), durability);
 }
 
 // Run a reader; any failure becomes a ResultFileError carrying the full message.
@@ -821,18 +829,71 @@ auto reading(const std::string& path, F&& f) {
 
 }  // namespace
 
-void write_result_file(const std::string& path, const ResultFile& file) {
+std::string result_file_image(const std::string& path, const ResultFile& file) {
   const auto cases = ordered_cases(file);
   std::size_t expected = 1 << 16;  // memory grows by an eighth of this at a time
   for (const auto* c : cases)
     expected += 8 * static_cast<std::size_t>(c->result.damping.size()) * 6 + 4096;
-  atomic_write(path, [&](const h5::File& f) {
+  return sealed_image(path, [&](const h5::File& f) {
     write_provenance(f, file, cases);
     set_units(f.create_group("provenance").write_string("study_yaml", file.study_yaml), "");
     write_study(f, file, cases);
     Group group = f.create_group("cases");
     for (const auto* c : cases) write_case_group(group, *c);
-  }, expected, Durability::Durable);
+  }, expected);
+}
+
+void write_result_file(const std::string& path, const ResultFile& file) {
+  write_file_atomically(path, result_file_image(path, file), Durability::Durable);
+}
+
+FileBytes reuse_result_file(const std::string& path, const std::string& command_line,
+                                  const StoredCasesCheck& holds) {
+  return reading(path, [&] {
+    // The checks of open_checked before HDF5 sees a byte: type, seal, size, digest.
+    std::error_code ec;
+    if (std::filesystem::status(path, ec).type() != std::filesystem::file_type::regular)
+      throw ResultFileError(fmt::format("{}: not a regular file", path));
+    const ReadableFile in(path);
+    std::string head(static_cast<std::size_t>(std::min<std::uint64_t>(in.size(), kUserBlock)), '\0');
+    in.read_at(0, head.data(), head.size());
+    const auto seal = parse_seal(head);
+    if (!seal || !seal->size) throw ResultFileError(fmt::format("{}: not a sealed ccflutter file", path));
+    if (*seal->size != in.size() || in.size() <= kUserBlock)
+      damaged(path, fmt::format("{} bytes, its seal says {}", in.size(), *seal->size));
+    if (in.size() > kMaxInMemory)
+      throw ResultFileError(fmt::format("{}: larger than {} bytes", path, kMaxInMemory));
+    h5::ImageBuffer image(static_cast<std::size_t>(in.size()));
+    in.read_at(0, image.data(), image.size());
+    const std::string actual =
+        sha256_hex(std::string_view(image.data() + kUserBlock, image.size() - kUserBlock));
+    if (actual != seal->digest)
+      damaged(path, fmt::format("checksum sha256:{} sealed, content has sha256:{}", seal->digest, actual));
+    {
+      h5::File f = h5::File::open_in_place(path, image);
+      check_schema(f, kResultSchema);
+      Group study = f.open_group("study");
+      const auto ids = study.open_dataset("case_id").read_strings();
+      const auto keys = study.open_dataset("case_key").read_strings();
+      const std::string study_key = f.has_attribute("study_key") ? f.read_string_attribute("study_key") : "";
+      if (!holds(ids, keys, study_key, f.read_int_attribute("complete") != 0))
+        throw ResultFileError(path + ": holds other cases than this run's");
+      f.write_attribute("created_utc", utc_now());
+      f.write_attribute("command_line", command_line);
+      f.close_in_place(image);
+    }
+    if (image.size() <= kUserBlock) damaged(path, "shorter than its user block");
+    const std::string new_seal =
+        fmt::format("{}{}\n{}{}\n", kSealTag,
+                    sha256_hex(std::string_view(image.data() + kUserBlock, image.size() - kUserBlock)),
+                    kSizeTag, image.size());
+    std::memset(image.data(), 0, kUserBlock);
+    std::memcpy(image.data(), new_seal.data(), new_seal.size());
+    FileBytes bytes;
+    bytes.size = image.size();
+    bytes.data.reset(image.release());
+    return bytes;
+  });
 }
 
 ResultFile read_result_file(const std::string& path) {

@@ -31,6 +31,7 @@
 #include "ccflutter/stability/analysis.hpp"
 #include "ccflutter/study/case_key.hpp"
 #include "ccflutter/study/conditions.hpp"
+#include "ccflutter/study/result_store.hpp"
 
 namespace ccflutter::study {
 
@@ -221,6 +222,10 @@ void remove_stale_temporaries(const RunOptions& options) {
     remove_stale_temporaries(options.cache_dir, entry);
     const auto manifest = [](const std::string& n) { return fs::path(n).extension() == ".tsv"; };
     remove_stale_temporaries(fs::path(options.cache_dir) / "manifests", manifest);
+    std::error_code ec;
+    for (fs::directory_iterator it(fs::path(options.cache_dir) / "studies", ec), end; !ec && it != end;
+         it.increment(ec))
+      remove_stale_temporaries(it->path(), entry);  // stored study results (result_store.hpp)
   }
   if (!options.output.empty()) {
     const fs::path out(options.output);
@@ -231,6 +236,53 @@ void remove_stale_temporaries(const RunOptions& options) {
 }
 
 std::string yaml_text(const Value& v) { return v.is_scalar() ? v.text() : canonical(v); }
+
+/// A fully cached rerun whose result file is stored (study/result_store.hpp): that file with
+/// this run's created_utc and command_line. nullopt (the entries are read) when there is none
+/// or it does not hold exactly the plan's cases (a warning says why).
+std::optional<RunReport> reuse_stored_result(const LoadedStudy& study,
+                                             const std::vector<PlannedCase>& plan,
+                                             const RunOptions& options, const RunObserver& observer,
+                                             const std::string& store_key, bool cache_writable) {
+  const std::string path = result_store_path(study, options, store_key);
+  if (!io::file_id(path)) return std::nullopt;
+  io::FileBytes bytes;
+  try {
+    bytes = io::reuse_result_file(
+        path, options.command_line,
+        [&](const std::vector<std::string>& ids, const std::vector<std::string>& keys,
+            const std::string& study_key, bool complete) {
+          if (!complete || study_key != options.study_key || ids.size() != plan.size() ||
+              keys.size() != plan.size())
+            return false;
+          for (std::size_t i = 0; i < plan.size(); ++i)
+            if (ids[i] != plan[i].id || keys[i] != plan[i].key) return false;
+          return true;
+        });
+  } catch (const std::exception& e) {
+    observer.warning(fmt::format("the stored result of study '{}' is unusable, reading the "
+                                 "case entries: {}",
+                                 study.study.name, describe(e)));
+    return std::nullopt;
+  }
+  RunReport report;
+  report.cases = report.cached = static_cast<int>(plan.size());
+  observer.started(report.cases, 0);
+  io::write_file_atomically(options.output, bytes.view(), io::Durability::Durable);
+  if (cache_writable) {
+    io::ResultFile manifest_cases;  // what update_manifest needs: ids, keys, status
+    for (const auto& p : plan) {
+      io::ResultCase c;
+      c.id = p.id;
+      c.key = p.key;
+      c.result.status = stability::CaseStatus::Ok;  // a stored result holds only succeeded cases
+      manifest_cases.cases.push_back(std::move(c));
+    }
+    update_manifest(study, manifest_cases, options, observer);
+  }
+  report.interrupted = stopped(options);
+  return report;
+}
 
 }  // namespace
 
@@ -374,6 +426,15 @@ RunReport run_study_with(const LoadedStudy& study, const std::vector<PlannedCase
                                  options.cache_dir,
                                  io::folder_write_problem(options.cache_dir)));
   remove_stale_temporaries(options);
+  // The whole result file of a fully cached rerun may be stored (study/result_store.hpp).
+  const std::string store_key = options.cache_dir.empty() || options.output.empty()
+                                    ? std::string()
+                                    : result_store_key(study, plan, options);
+  const bool all_cached = !plan.empty() && std::none_of(plan.begin(), plan.end(),
+                                                        [](const PlannedCase& p) { return p.run; });
+  if (all_cached && !store_key.empty() && !stopped(options))
+    if (auto reused = reuse_stored_result(study, plan, options, observer, store_key, cache_writable))
+      return *reused;
   std::vector<std::optional<io::ResultCase>> results(plan.size());
   std::vector<std::size_t> to_run;
 
@@ -468,7 +529,21 @@ RunReport run_study_with(const LoadedStudy& study, const std::vector<PlannedCase
         if (t.joinable()) t.join();
       }
     } join{manifest};
-    write(file);
+    if (!options.output.empty()) {
+      const std::string image = io::result_file_image(options.output, file);
+      io::write_file_atomically(options.output, image, io::Durability::Durable);
+      const bool all_ok = std::all_of(file.cases.begin(), file.cases.end(), [](const auto& c) {
+        return c.result.status == stability::CaseStatus::Ok;
+      });
+      if (store_entries && !store_key.empty() && file.complete && all_ok && !stopped(options)) {
+        try {
+          store_result_image(study, options, store_key, image);
+        } catch (const std::exception& e) {
+          observer.warning(fmt::format("cannot store the result of study '{}' in the cache: {}",
+                                       study.study.name, describe(e)));
+        }
+      }
+    }
   }
   report.interrupted = !file.complete || stopped(options);  // a stop may come up to the end
   return report;

@@ -13,6 +13,7 @@
 #include <complex>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace ccflutter::io::h5 {
@@ -173,6 +174,32 @@ class Group : public Object {
                         std::size_t count, std::vector<hsize_t> shape) const;
 };
 
+/// A malloc'ed file image that HDF5 opens and changes where it lies (File::open_in_place): no
+/// copy of a large file is made. Move-only.
+class ImageBuffer {
+ public:
+  ImageBuffer() = default;
+  explicit ImageBuffer(std::size_t size);  ///< `size` uninitialised bytes
+  ~ImageBuffer();
+  ImageBuffer(ImageBuffer&& other) noexcept;
+  ImageBuffer& operator=(ImageBuffer&& other) noexcept;
+  ImageBuffer(const ImageBuffer&) = delete;
+  ImageBuffer& operator=(const ImageBuffer&) = delete;
+  char* data() { return data_; }
+  const char* data() const { return data_; }
+  std::size_t size() const { return size_; }
+  /// Give up the buffer (for std::free) and leave this empty.
+  char* release() noexcept {
+    size_ = 0;
+    return std::exchange(data_, nullptr);
+  }
+
+ private:
+  friend class File;
+  char* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
 class File : public Group {
  public:
   /// Create (truncate) `path` for writing, with reproducible-output settings.
@@ -193,7 +220,15 @@ class File : public Group {
   /// zero bytes come before the image, so the caller can fill them in place (no copy).
   std::string close_to_image(std::size_t room = 0);
   /// Open the HDF5 file held in `bytes` read-only (HDF5 copies them); `name` is for messages.
-  static File open_image(const std::string& name, const std::string& bytes);
+  /// `writable`: changes stay in memory, close_to_image() gives the changed bytes.
+  static File open_image(const std::string& name, const std::string& bytes, bool writable = false);
+  /// Open the HDF5 file in `image` (a user block may come first) for writing, in place: HDF5
+  /// works on those bytes (and may grow them); `image` must outlive the File. close_in_place()
+  /// leaves the changed file in `image`.
+  static File open_in_place(const std::string& name, ImageBuffer& image);
+  /// Close a file of open_in_place: `image` then holds exactly the file (up to the end-of-file
+  /// address of its superblock).
+  void close_in_place(ImageBuffer& image);
 
  private:
   using Group::Group;

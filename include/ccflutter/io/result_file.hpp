@@ -24,7 +24,11 @@
 // the units of that config key, DESIGN §4). Cases are stored in index order; a failed case
 // keeps its group with whatever arrays it has (zero-length datasets otherwise).
 
+#include <cstdlib>
+#include <functional>
 #include <limits>
+#include <memory>
+#include <string_view>
 #include <optional>
 #include <string>
 #include <utility>
@@ -96,6 +100,26 @@ class ResultFileError : public IoError {
 void write_result_file(const std::string& path, const ResultFile& file);
 /// Read a result file; every field as written (doubles bit for bit). ResultFileError.
 ResultFile read_result_file(const std::string& path);
+
+/// The sealed bytes write_result_file writes to `path` (`path` is for messages).
+std::string result_file_image(const std::string& path, const ResultFile& file);
+
+/// Whether a stored result file holds the cases of this run: its /study/case_id and case_key,
+/// root study_key ("" if absent) and complete.
+using StoredCasesCheck =
+    std::function<bool(const std::vector<std::string>& ids, const std::vector<std::string>& keys,
+                       const std::string& study_key, bool complete)>;
+/// A result file kept whole (the run cache's study results, study/result_store.hpp) made a result
+/// file of this run: read after the checks of read_result_file (type, size, seal; an unsealed
+/// file or one over 256 MB is refused), `holds` asked, then its root attributes created_utc
+/// (now) and command_line replaced in memory and the bytes sealed again. ResultFileError.
+struct FileBytes {
+  std::unique_ptr<char, void (*)(void*)> data{nullptr, &std::free};
+  std::size_t size = 0;
+  std::string_view view() const { return {data.get(), size}; }
+};
+FileBytes reuse_result_file(const std::string& path, const std::string& command_line,
+                                  const StoredCasesCheck& holds);
 
 /// One case in its own small file (the run cache), atomically but without fsync (its seal finds
 /// a torn file after a power cut), with a SHA-256 checksum of its content (attribute
