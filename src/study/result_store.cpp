@@ -4,9 +4,12 @@
 #include <cstring>
 #include <filesystem>
 
+#include <sys/stat.h>
+
 #include <fmt/format.h>
 
 #include "ccflutter/core/error.hpp"
+#include "ccflutter/core/version.hpp"
 #include "ccflutter/io/checksum.hpp"
 #include "ccflutter/io/files.hpp"
 #include "ccflutter/study/conditions.hpp"
@@ -17,20 +20,21 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The executable is at most this large; a larger one (or none readable) is never matched.
-constexpr std::size_t kMaxExecutableBytes = std::size_t{1} << 30;
-
-/// SHA-256 of this process's executable, once per process: the I/O and outcome-table code that
-/// made a stored file is not in the case keys, so only the same build may reuse it.
-const std::string& executable_digest() {
-  static const std::string digest = [] {
-    try {
-      return io::sha256_hex(io::ReadableFile("/proc/self/exe").read_all(kMaxExecutableBytes));
-    } catch (const std::exception&) {
-      return std::string();  // unknown: result_store_key gives a key nothing matches
-    }
+/// This process's executable: software version, commit, and the identity of its file (device,
+/// inode, size, modification time in ns), once per process. The I/O and outcome-table code that
+/// made a stored file is not in the case keys, so only the same build may reuse it: any rebuild
+/// (a new file) is a miss. "" if it cannot be examined.
+const std::string& executable_identity() {
+  static const std::string identity = []() -> std::string {
+    struct stat st {};
+    if (::stat("/proc/self/exe", &st) != 0) return "";
+    return fmt::format("{} {} {}:{}:{}:{}.{:09}", software_version(), git_commit(),
+                       static_cast<unsigned long long>(st.st_dev),
+                       static_cast<unsigned long long>(st.st_ino),
+                       static_cast<long long>(st.st_size), static_cast<long long>(st.st_mtim.tv_sec),
+                       static_cast<long>(st.st_mtim.tv_nsec));
   }();
-  return digest;
+  return identity;
 }
 
 std::string bits(double x) {
@@ -47,7 +51,7 @@ std::string shard_prefix(const RunOptions& o) {
 
 std::string result_store_key(const LoadedStudy& study, const std::vector<PlannedCase>& plan,
                              const RunOptions& options) {
-  const std::string& exe = executable_digest();
+  const std::string& exe = executable_identity();
   if (exe.empty()) return "";
   io::Sha256 h;
   const auto add = [&](const std::string& field) {  // length-prefixed: fields cannot run together

@@ -77,6 +77,14 @@ int check_cache_readable(const fs::path& cache) {
   for (const auto& e : fs::directory_iterator(cache)) {
     const std::string name = e.path().filename().string();
     if (std::regex_match(name, kTemporary) || name == "manifests") continue;
+    if (name == "studies") {  // stored study results (study/result_store.hpp): result files
+      for (const auto& f : fs::recursive_directory_iterator(e.path()))
+        if (f.is_regular_file() && !std::regex_match(f.path().filename().string(), kTemporary)) {
+          INFO(f.path());
+          CHECK_NOTHROW(ccflutter::io::read_result_file(f.path().string()));
+        }
+      continue;
+    }
     INFO(e.path());
     REQUIRE(e.path().extension() == ".h5");
     CHECK_NOTHROW(ccflutter::io::read_case_entry(e.path().string()));
@@ -122,6 +130,7 @@ TEST_CASE("damaged cache entries are recomputed with a warning naming them, outp
   fs::copy_file(entries[10], entries[4], fs::copy_options::overwrite_existing);
   write_bytes(entries[5], "");
   const std::vector<fs::path> damaged(entries.begin(), entries.begin() + 6);
+  fs::remove_all(cache / "studies");  // no stored study result: the entries are read
 
   r = run_cli("run " + study + " --cache '" + cache.string() + "' -o " + second, 600);
   INFO(r.err);
@@ -207,8 +216,10 @@ TEST_CASE("SIGKILL at random moments leaves no partial file under a final name, 
   const auto old = fs::file_time_type::clock::now() - std::chrono::hours(1);
   fs::create_directories(cache / "manifests");
   const std::string dead = "4194999";  // above any pid_max
+  fs::create_directories(cache / "studies" / "kill");
   const fs::path stale[] = {cache / ("0123abcd.h5.tmp." + dead),
                             cache / "manifests" / ("kill.tsv.tmp." + dead),
+                            cache / "studies" / "kill" / ("shard-0-of-1.0123.h5.tmp." + dead),
                             dir / ("out.h5.tmp." + dead)};
   const fs::path kept[] = {cache / ("4567abcd.h5.tmp." + std::to_string(getpid())),
                            cache / ("89abcdef.h5.tmp." + dead + "1")};
@@ -231,5 +242,110 @@ TEST_CASE("SIGKILL at random moments leaves no partial file under a final name, 
   const auto dry = run_cli("run " + study + " --dry-run --cache '" + cache.string() + "'");
   INFO(dry.out << dry.err);
   CHECK(dry.out.find("12 cases: 0 to run, 12 cached") != std::string::npos);
+  fs::remove_all(dir);
+}
+
+namespace {
+
+/// The stored study results of `study` in `cache` (study/result_store.hpp).
+std::vector<fs::path> stored_results(const fs::path& cache, const std::string& study) {
+  std::vector<fs::path> out;
+  std::error_code ec;
+  for (fs::directory_iterator it(cache / "studies" / study, ec), end; !ec && it != end; it.increment(ec))
+    if (it->path().extension() == ".h5") out.push_back(it->path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("a fully cached rerun writes the stored study result with its own provenance; a "
+          "damaged or foreign one is a miss with a warning",
+          "[study][runner][cache]") {
+  const auto dir = temp_dir("cache_stored_result");
+  const fs::path cache = dir / "cache";
+  const std::string study = "tests/data/studies/sweep24.yaml";
+  const std::string first = (dir / "first.h5").string(), second = (dir / "second.h5").string();
+  const auto rerun = [&] {
+    return run_cli("run " + study + " --cache '" + cache.string() + "' -o " + second, 600);
+  };
+  auto r = run_cli("run " + study + " -q --cache '" + cache.string() + "' -o " + first, 600);
+  REQUIRE(r.exit_code == 0);
+  const auto stored = stored_results(cache, "sweep24");
+  REQUIRE(stored.size() == 1);
+  CHECK(stored[0].filename().string().rfind("shard-0-of-1.", 0) == 0);
+
+  // The stored result is used, not the entries: with every entry emptied the rerun computes
+  // nothing, warns of nothing, and equals the first run; its provenance is its own.
+  const auto entries = entries_of(cache);
+  REQUIRE(entries.size() == 24);
+  std::vector<std::string> saved;
+  for (const auto& e : entries) {
+    saved.push_back(slurp(e.string()));
+    write_bytes(e, "");
+  }
+  r = rerun();
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  CHECK(r.err.find("24 cases: 0 computed, 24 cached, 0 failed") != std::string::npos);
+  CHECK(r.err.find("warning") == std::string::npos);
+  check_identical(first, second);
+  {
+    const auto a = ccflutter::io::read_result_file(first);
+    const auto b = ccflutter::io::read_result_file(second);
+    CHECK(b.complete);
+    CHECK(b.command_line.find("second.h5") != std::string::npos);
+    CHECK(a.command_line.find("second.h5") == std::string::npos);
+    CHECK(b.study_key == a.study_key);
+    REQUIRE(b.cases.size() == 24);
+    CHECK(b.cases[5].git_commit == a.cases[5].git_commit);
+  }
+  for (std::size_t i = 0; i < entries.size(); ++i) write_bytes(entries[i], saved[i]);
+
+  // Damaged (bytes flipped, truncated, emptied): a warning naming it, the entries are read,
+  // the output is the same, and a sound one is stored again (the next rerun warns of nothing).
+  for (int damage = 0; damage < 3; ++damage) {
+    INFO("damage " << damage);
+    const auto path = stored_results(cache, "sweep24").at(0);
+    std::string bytes = slurp(path.string());
+    if (damage == 0)
+      for (std::size_t i = bytes.size() / 2; i < bytes.size() / 2 + 64; ++i) bytes[i] ^= 0x5a;
+    write_bytes(path, damage == 0 ? bytes : damage == 1 ? bytes.substr(0, bytes.size() / 3) : "");
+    r = rerun();
+    CHECK(r.exit_code == 0);
+    CHECK(r.err.find("warning: the stored result of study 'sweep24' is unusable") != std::string::npos);
+    CHECK(r.err.find(path.string()) != std::string::npos);
+    CHECK(r.err.find("24 cases: 0 computed, 24 cached, 0 failed") != std::string::npos);
+    check_identical(first, second);
+    r = rerun();
+    CHECK(r.err.find("warning") == std::string::npos);
+    check_identical(first, second);
+  }
+
+  // A shard stores its own; copied under the name of the whole study's it is a miss.
+  r = run_cli("run " + study + " -q --shard 0/2 --cache '" + cache.string() + "' -o " +
+              (dir / "shard.h5").string(), 600);
+  REQUIRE(r.exit_code == 0);
+  const auto both = stored_results(cache, "sweep24");
+  REQUIRE(both.size() == 2);  // shard-0-of-1 and shard-0-of-2: neither removes the other
+  const fs::path whole = both[0].filename().string().rfind("shard-0-of-1.", 0) == 0 ? both[0] : both[1];
+  const fs::path shard = whole == both[0] ? both[1] : both[0];
+  fs::copy_file(shard, whole, fs::copy_options::overwrite_existing);
+  r = rerun();
+  CHECK(r.exit_code == 0);
+  CHECK(r.err.find("holds other cases than this run's") != std::string::npos);
+  check_identical(first, second);
+
+  // Another plan (an override changes every key): computed, and its result replaces the
+  // stored one of this study and shard.
+  r = run_cli("run " + study + " -q --set analysis.elastic_modes=3 --cache '" + cache.string() +
+              "' -o " + (dir / "other.h5").string(), 600);
+  REQUIRE(r.exit_code == 0);
+  CHECK(stored_results(cache, "sweep24").size() == 2);
+  CHECK(check_cache_readable(cache) == 48);
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    INFO(e.path());
+    CHECK_FALSE(std::regex_match(e.path().filename().string(), kTemporary));
+  }
   fs::remove_all(dir);
 }

@@ -43,6 +43,8 @@ TEST_CASE("a cached case keeps the commit that computed it and summary shows it"
   entry.git_commit = old_commit;
   entry.software_version = "0.0.9";
   io::write_case_entry(entry_path, entry);
+  // What that older build left has no study result stored by this one (result_store.hpp).
+  fs::remove_all(dir / "cache" / "studies");
 
   r = run_cli("run '" + study + "' -q --cache '" + cache + "' -o '" + (dir / "b.h5").string() + "'");
   REQUIRE(r.exit_code == 0);

@@ -177,6 +177,8 @@ TEST_CASE("SIGTERM, SIGINT and SIGHUP while planning, reading the cache, computi
   auto r = launch({"run", kMany, "-q", "-j", "2", "--cache", cache, "-o", (dir / "all.h5").string()}, 600);
   REQUIRE(r.exit_code == 0);
   REQUIRE(count_entries(cache) == 2000);
+  // Without the stored study result (study/result_store.hpp) a rerun reads the 2000 entries.
+  fs::remove_all(fs::path(cache) / "studies");
 
   // The examples: a fully cached rerun ignored SIGTERM (and exited 0 after 36 s); SIGINT at 74 %
   // of a study exited 0. Signals at several moments of a cached rerun (planning, reading,
@@ -184,6 +186,7 @@ TEST_CASE("SIGTERM, SIGINT and SIGHUP while planning, reading the cache, computi
   std::mt19937 rng(5);
   for (const int sig : {SIGTERM, SIGINT, SIGHUP}) {
     const std::string out = (dir / "rerun.h5").string();
+    fs::remove_all(fs::path(cache) / "studies");  // stored by a rerun that finished first
     Launch l;
     l.args = {"run", kMany, "-q", "--cache", cache, "-o", out};
     Child child(l);
@@ -245,6 +248,7 @@ TEST_CASE("SIGTERM, SIGINT and SIGHUP while planning, reading the cache, computi
   }
   // Two signals: the second ends the run at once (here, maybe while the file is written).
   {
+    fs::remove_all(fs::path(cache) / "studies");
     Launch t;
     t.args = {"run", kMany, "-q", "--cache", cache, "-o", (dir / "twice.h5").string()};
     Child c(t);

@@ -8,7 +8,7 @@
 //   <cache>/studies/<study>/shard-<i>-of-<n>.<store key>.h5
 //
 // The store key is the SHA-256 of everything the file holds but created_utc and command_line:
-// this executable's own bytes (any rebuild is a miss), the study text, name, size, study_key,
+// this executable (version, commit and the identity of its file: any rebuild is a miss), the study text, name, size, study_key,
 // swept keys and shard, and per case its index, id, case key, resolved config, parameters and
 // conditions. A stored file is a result file, sealed like one; before it is used its seal and
 // size are checked (io::read_result_image) and its /study/case_id, case_key and study_key must
