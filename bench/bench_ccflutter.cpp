@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <tuple>
 
 #include "ccflutter/io/result_file.hpp"
 #include "ccflutter/stability/analysis.hpp"
@@ -244,13 +245,19 @@ void BM_Study100x200(benchmark::State& state) {
   state.SetLabel("-j " + std::to_string(state.range(0)));
 }
 
-/// Seconds of computing `path` into `cache` (and `out`), then of a fully cached rerun: the
-/// robustness issue's "cost out of proportion" (a cached rerun of 2000 small cases cost as much
-/// as computing them). Through the runner as the CLI calls it, result file and manifest included.
-std::pair<double, double> compute_then_cached(const std::string& path, const std::string& cache_dir,
-                                              const std::string& out, int threads) {
+/// Seconds (wall and CPU of the process) of computing `path` into `cache` (and `out`), then of a
+/// fully cached rerun: the robustness issue's "cost out of proportion" (a cached rerun of 2000
+/// small cases cost as much as computing them). Through the runner as the CLI calls it, result
+/// file, manifest and stored study result (study/result_store.hpp) included.
+struct ComputeThenCached {
+  double compute = 0, cached = 0, compute_cpu = 0, cached_cpu = 0;
+};
+
+ComputeThenCached compute_then_cached(const std::string& path, const std::string& cache_dir,
+                                      const std::string& out, int threads) {
   const auto timed = [&] {
     const auto start = std::chrono::steady_clock::now();
+    const std::clock_t cpu = std::clock();
     study::InputCache cache;
     const auto loaded = study::load_and_validate(path, {}, cache);
     study::RunOptions o;
@@ -260,16 +267,26 @@ std::pair<double, double> compute_then_cached(const std::string& path, const std
     const auto plan = study::plan_study(loaded, o, cache, &o.study_key);
     std::atomic<bool> stop{false};
     study::run_study(loaded, plan, o, stop, study::RunObserver{});
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return std::pair{std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+                     static_cast<double>(std::clock() - cpu) / CLOCKS_PER_SEC};
   };
   std::filesystem::remove_all(cache_dir);
-  const double compute = timed();
-  return {compute, timed()};
+  ComputeThenCached t;
+  std::tie(t.compute, t.compute_cpu) = timed();
+  std::tie(t.cached, t.cached_cpu) = timed();
+  return t;
+}
+
+void report_cached(benchmark::State& state, const ComputeThenCached& t) {
+  state.SetIterationTime(t.cached);
+  state.counters["compute_s"] = t.compute;
+  state.counters["cached_over_compute"] = t.cached / t.compute;
+  state.counters["cpu_cached_over_compute"] = t.cached_cpu / t.compute_cpu;
 }
 
 void BM_CachedRerun(benchmark::State& state) {
   // 2000 small cases (8 elements, 12 airspeeds; 40 sweeps x 50 pitch inertias) with -j 2:
-  // computed, then rerun from the cache. Manual time: the cached rerun; counter: its ratio.
+  // computed, then rerun from the cache. Manual time: the cached rerun; counters: its ratios.
   const auto dir = std::filesystem::temp_directory_path() / "ccflutter_bench_cached";
   std::filesystem::create_directories(dir);
   const auto path = dir / "small2000.yaml";
@@ -277,13 +294,20 @@ void BM_CachedRerun(benchmark::State& state) {
                       << "set: {wing.elements: 8, flight.velocity: {start: 100, stop: 600, num: 12}}\n"
                       << "sweep:\n  product:\n    wing.sweep: {start: -20, stop: 20, num: 40}\n"
                       << "    fuselage.pitch_inertia: {start: 20000, stop: 40000, num: 50}\n";
-  for (auto _ : state) {
-    const auto [compute, cached] = compute_then_cached(path.string(), (dir / "cache").string(),
-                                                       (dir / "out.h5").string(), 2);
-    state.SetIterationTime(cached);
-    state.counters["compute_s"] = compute;
-    state.counters["cached_over_compute"] = cached / compute;
-  }
+  for (auto _ : state)
+    report_cached(state, compute_then_cached(path.string(), (dir / "cache").string(),
+                                             (dir / "out.h5").string(), 2));
+  std::filesystem::remove_all(dir);
+}
+
+void BM_CachedRerunSections(benchmark::State& state) {
+  // The measurement: the 2000 typical sections of tests/data/robust/many_sections.yaml
+  // (a few ms each, 34 HDF5 objects per case in the result file), -j 2.
+  const auto dir = std::filesystem::temp_directory_path() / "ccflutter_bench_cached_sections";
+  std::filesystem::create_directories(dir);
+  for (auto _ : state)
+    report_cached(state, compute_then_cached(std::string(kSource) + "/tests/data/robust/many_sections.yaml",
+                                             (dir / "cache").string(), (dir / "out.h5").string(), 2));
   std::filesystem::remove_all(dir);
 }
 
@@ -302,5 +326,6 @@ BENCHMARK(BM_CaseStages)->Arg(95)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperStudies)->Arg(1)->Arg(2)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_Study100x200)->Arg(1)->Arg(2)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_CachedRerun)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_CachedRerunSections)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(1);
 
 BENCHMARK_MAIN();

@@ -951,14 +951,10 @@ std::string File::close_to_image(std::size_t room) {
   return image;
 }
 
-File File::open_image(const std::string& name, const std::string& bytes, bool writable) {
+File File::open_image(const std::string& name, const std::string& bytes) {
   silence_hdf5();
   if (bytes.size() < 8 || bytes.empty()) throw IoError(fmt::format("{}: not an HDF5 file", name));
   Handle fapl = make_plist(H5P_FILE_ACCESS);
-  if (writable) {  // what is added is written as File::create would
-    H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18);
-    H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG);
-  }
   if (H5Pset_fapl_core(fapl.get(), std::size_t{1} << 16, 0) < 0 ||
       H5Pset_file_image(fapl.get(), const_cast<char*>(bytes.data()), bytes.size()) < 0)
     fail_file(name, "cannot hand the file image to HDF5");
@@ -966,7 +962,7 @@ File File::open_image(const std::string& name, const std::string& bytes, bool wr
   // of one name for the same file: each image gets its own name that no file can have.
   static std::atomic<unsigned long> images{0};
   const std::string image_name = fmt::format("/proc/self/ccflutter-image-{}", images++);
-  Handle f(H5Fopen(image_name.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, fapl.get()));
+  Handle f(H5Fopen(image_name.c_str(), H5F_ACC_RDONLY, fapl.get()));
   if (!f) fail_file(name, "cannot open HDF5 file");
   return File(std::move(f), name, "/");
 }

@@ -755,7 +755,7 @@ std::string digest_from(const ReadableFile& f, std::uint64_t from) {
 // Open `path` for reading after its checks: the file's type, then the seal's size (before
 // reading anything else), then its digest. A sealed file of up to kMaxInMemory bytes is read
 // once and parsed from memory. `seal_required`: an unsealed file is refused (case entries).
-h5::File open_checked(const std::string& path, bool seal_required, std::string* kept = nullptr) {
+h5::File open_checked(const std::string& path, bool seal_required) {
   std::error_code ec;
   const auto type = std::filesystem::status(path, ec).type();
   if (type == std::filesystem::file_type::not_found)
@@ -787,10 +787,7 @@ h5::File open_checked(const std::string& path, bool seal_required, std::string* 
   }
   if (actual != seal->digest)
     damaged(path, fmt::format("checksum sha256:{} sealed, content has sha256:{}", seal->digest, actual));
-  if (bytes.empty()) return h5::File::open(path);
-  h5::File parsed = h5::File::open_image(path, bytes);
-  if (kept) *kept = std::move(bytes);
-  return parsed;
+  return bytes.empty() ? h5::File::open(path) : h5::File::open_image(path, bytes);
 }
 
 // Build the file in memory through `body`, seal it, and write it atomically (temporary in the

@@ -259,7 +259,7 @@ std::vector<fs::path> stored_results(const fs::path& cache, const std::string& s
 
 }  // namespace
 
-TEST_CASE("a fully cached rerun writes the stored study result with its own provenance; a "
+TEST_CASE("a fully cached rerun writes the stored study result with its own provenance, and a "
           "damaged or foreign one is a miss with a warning",
           "[study][runner][cache]") {
   const auto dir = temp_dir("cache_stored_result");

@@ -56,6 +56,7 @@ TEST_CASE("a damaged 3 GB cache entry is refused without being read whole", "[ro
   // 0: 3 GB with the entry's own seal (wrong size: refused before reading); 1: 3 GB with no seal
   sparse_file(entries[0], real, 3 * kOneGiB);
   sparse_file(entries[1], "garbage", 3 * kOneGiB);
+  fs::remove_all(cache / "studies");  // no stored study result: the entries are read
   auto r = limited({"run", kCheap, "--cache", cache.string(), "-o", out});
   INFO(r.err);
   CHECK(r.signal == 0);
@@ -70,12 +71,29 @@ TEST_CASE("a damaged 3 GB cache entry is refused without being read whole", "[ro
   // hashed in blocks and found damaged; the entry is recomputed.
   const long long big = 3 * kOneGiB / 2;
   sparse_file(entries[0], seal_block(std::string(64, '0'), big), big);
+  fs::remove_all(cache / "studies");
   r = limited({"run", kCheap, "--cache", cache.string(), "-o", out}, 300);
   INFO(r.err);
   CHECK(r.exit_code == 0);
   CHECK(r.err.find(entries[0].string() + ": corrupted or truncated file: checksum sha256:000") !=
         std::string::npos);
   CHECK(r.err.find("2 cases: 1 computed, 1 cached, 0 failed") != std::string::npos);
+  CHECK(temporaries_under(dir).empty());
+
+  // The stored study result (study/result_store.hpp) as a 3 GB file with its own seal: refused
+  // by its size before it is read, the entries are read instead.
+  std::vector<fs::path> stored;
+  for (const auto& e : fs::recursive_directory_iterator(cache / "studies"))
+    if (e.path().extension() == ".h5") stored.push_back(e.path());
+  REQUIRE(stored.size() == 1);
+  sparse_file(stored[0], slurp(stored[0].string()), 3 * kOneGiB);
+  r = limited({"run", kCheap, "--cache", cache.string(), "-o", out});
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  CHECK(r.err.find(stored[0].string() + ": corrupted or truncated file: 3221225472 bytes, its seal says") !=
+        std::string::npos);
+  CHECK(r.err.find("2 cases: 0 computed, 2 cached, 0 failed") != std::string::npos);
+  CHECK(fs::file_size(stored[0]) < 1000000);  // stored again
   CHECK(temporaries_under(dir).empty());
   fs::remove_all(dir);
 }

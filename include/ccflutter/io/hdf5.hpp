@@ -220,8 +220,7 @@ class File : public Group {
   /// zero bytes come before the image, so the caller can fill them in place (no copy).
   std::string close_to_image(std::size_t room = 0);
   /// Open the HDF5 file held in `bytes` read-only (HDF5 copies them); `name` is for messages.
-  /// `writable`: changes stay in memory, close_to_image() gives the changed bytes.
-  static File open_image(const std::string& name, const std::string& bytes, bool writable = false);
+  static File open_image(const std::string& name, const std::string& bytes);
   /// Open the HDF5 file in `image` (a user block may come first) for writing, in place: HDF5
   /// works on those bytes (and may grow them); `image` must outlive the File. close_in_place()
   /// leaves the changed file in `image`.
