@@ -1,5 +1,7 @@
 #include "ccflutter/io/hdf5.hpp"
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
@@ -969,7 +971,16 @@ File File::open_image(const std::string& name, const std::string& bytes) {
 
 // ------------------------------------------------------------------ images opened in place
 
-ImageBuffer::ImageBuffer(std::size_t size) : data_(static_cast<char*>(std::malloc(std::max<std::size_t>(size, 1)))), size_(size) {
+ImageBuffer::ImageBuffer(std::size_t size) : size_(size) {
+  // Large images in transparent huge pages where the system allows them: a 40 MB result file
+  // otherwise costs 10 000 page faults to read in (a tenth of a cached rerun's CPU time).
+  constexpr std::size_t kHuge = std::size_t{2} << 20;
+  if (size >= kHuge) {
+    data_ = static_cast<char*>(std::aligned_alloc(kHuge, (size + kHuge - 1) / kHuge * kHuge));
+    if (data_) ::madvise(data_, (size + kHuge - 1) / kHuge * kHuge, MADV_HUGEPAGE);  // a hint
+  } else {
+    data_ = static_cast<char*>(std::malloc(std::max<std::size_t>(size, 1)));
+  }
   if (!data_) throw std::bad_alloc();
 }
 ImageBuffer::~ImageBuffer() { std::free(data_); }
