@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Hardening stages of CI, after `make test` (.ci/run); developers run them the same way:
 #   scripts/ci_hardening.sh [asan] [tsan] [fuzz]       (no argument: all three, in this order)
-#   asan  AddressSanitizer + UBSan build (clang) in build-asan/ (RelWithDebInfo at -O1, assertions on);
+#   asan  AddressSanitizer + UBSan build (clang) in build-asan/ (RelWithDebInfo at -O1, assertions on;
+#         UBSan without alignment and object-size, see UBSAN_SKIPPED);
 #         the unit tests test_core, test_structure, test_aero, test_stability, test_study, test_io
 #         with leak detection (the slow integration tests are not run here)
 #   tsan  ThreadSanitizer build (clang) in build-tsan/ of ccflutter and test_integration; the runner tests
@@ -39,8 +40,16 @@ stage() {  # stage NAME COMMAND...: run, time, remember
   echo "=== hardening: $name done in $((end - start)) s" >&2
 }
 
+# UBSan without its alignment and object-size checks: at -O1 those two doubled the compile time of
+# the Eigen-heavy sources (src/stability/roots.cpp: 95 CPU-s with all of -fsanitize=undefined, 41 with
+# ASan alone, 71 with ASan + alignment, 83 with ASan + object-size, 39 with every other UBSan check),
+# and both are covered otherwise: ASan itself reports every out-of-bounds access that object-size
+# would, and Eigen's own unaligned-array assertions are on (no NDEBUG here).
+UBSAN_SKIPPED="-fno-sanitize=alignment,object-size"
+
 asan_configure() {
   cmake -S . -B build-asan "${SANITIZER_CMAKE[@]}" -DCCFLUTTER_SANITIZE=address,undefined \
+    "-DCMAKE_CXX_FLAGS=$UBSAN_SKIPPED" "-DCMAKE_C_FLAGS=$UBSAN_SKIPPED" \
     -DCCFLUTTER_FUZZ_CLI=ON >/dev/null
 }
 

@@ -337,8 +337,7 @@ struct SearchTask : Task {
 class Search {
  public:
   Search(const LoadedStudy& study, const SearchSpec& spec, const RunOptions& options)
-      : study_(study), spec_(spec), options_(options),
-        label_(short_name(spec.parameter, study.study.swept_keys)) {
+      : study_(study), spec_(spec), label_(short_name(spec.parameter, study.study.swept_keys)) {
     const auto& cases = study.study.cases;
     for (std::size_t t = 0; t < cases.size(); ++t) {
       if (static_cast<int>(t) % options.shard_count != options.shard_index) continue;
@@ -628,7 +627,6 @@ class Search {
 
   const LoadedStudy& study_;
   const SearchSpec& spec_;
-  const RunOptions& options_;
   std::string label_;
   std::vector<SearchTask> tasks_;
   std::vector<std::pair<std::size_t, std::size_t>> requests_;  // (task, point) per proposed case
