@@ -68,14 +68,18 @@ std::string joined_problems(const AirfoilTable& t) {
 // ---- grid location -----------------------------------------------------------------------
 
 /// Position of a value on a grid: lower node `i` and fraction `t` in [0, 1] of the cell.
+/// S = Dual carries the derivative of the coordinate (zero where it is clamped).
+template <class S>
 struct GridPosition {
   std::size_t i = 0;
-  double t = 0.0;
-  double value = 0.0;  ///< the (possibly clamped) coordinate
+  S t = 0.0;
+  S value = 0.0;  ///< the (possibly clamped) coordinate
 };
 
-GridPosition locate(const std::vector<double>& grid, double value, const char* quantity,
-                    const AirfoilTable& table, bool& clamped) {
+template <class S>
+GridPosition<S> locate(const std::vector<double>& grid, S coordinate, const char* quantity,
+                       const AirfoilTable& table, bool& clamped) {
+  const double value = ccflutter::value(coordinate);
   if (!std::isfinite(value)) {
     throw Error(
         fmt::format("airfoil table '{}': {} {} is not finite", table.name, quantity, value));
@@ -83,8 +87,8 @@ GridPosition locate(const std::vector<double>& grid, double value, const char* q
   const double lo = grid.front(), hi = grid.back();
   // Round-off allowance, so that a coordinate computed to land on an edge node is inside.
   const double tol = 1e-12 * std::max({1.0, std::abs(lo), std::abs(hi)});
-  GridPosition p;
-  p.value = value;
+  GridPosition<S> p;
+  p.value = coordinate;
   if (value < lo - tol || value > hi + tol) {
     if (table.extrapolation == Extrapolation::Error) {
       throw Error(fmt::format(
@@ -94,9 +98,9 @@ GridPosition locate(const std::vector<double>& grid, double value, const char* q
     }
     clamped = true;
   }
-  p.value = std::clamp(value, lo, hi);
+  if (value < lo || value > hi) p.value = std::clamp(value, lo, hi);
   if (grid.size() == 1) return p;
-  const auto upper = std::upper_bound(grid.begin(), grid.end(), p.value);
+  const auto upper = std::upper_bound(grid.begin(), grid.end(), ccflutter::value(p.value));
   p.i =
       std::min<std::size_t>(std::max<std::ptrdiff_t>(upper - grid.begin() - 1, 0), grid.size() - 2);
   p.t = (p.value - grid[p.i]) / (grid[p.i + 1] - grid[p.i]);
@@ -124,34 +128,40 @@ Stencil make_stencil(std::size_t n, std::size_t i) {
 int sign(double v) { return (v > 0.0) - (v < 0.0); }
 
 /// Interior node slope: weighted harmonic mean of the secants, 0 at a local extremum.
-double interior_slope(double h_left, double d_left, double h_right, double d_right) {
-  if (sign(d_left) * sign(d_right) <= 0) return 0.0;
+template <class Y>
+Y interior_slope(double h_left, Y d_left, double h_right, Y d_right) {
+  if (sign(value(d_left)) * sign(value(d_right)) <= 0) return 0.0;
   const double w1 = 2.0 * h_right + h_left, w2 = h_right + 2.0 * h_left;
   return (w1 + w2) / (w1 / d_left + w2 / d_right);
 }
 
 /// End node slope: three-point formula limited to keep the end interval monotone.
 /// (h0, d0) is the end interval, (h1, d1) its neighbour.
-double end_slope(double h0, double d0, double h1, double d1) {
-  double d = ((2.0 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
-  if (sign(d) != sign(d0)) {
+template <class Y>
+Y end_slope(double h0, Y d0, double h1, Y d1) {
+  Y d = ((2.0 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
+  if (sign(value(d)) != sign(value(d0))) {
     d = 0.0;
-  } else if (sign(d0) != sign(d1) && std::abs(d) > 3.0 * std::abs(d0)) {
+  } else if (sign(value(d0)) != sign(value(d1)) && std::abs(value(d)) > 3.0 * std::abs(value(d0))) {
     d = 3.0 * d0;
   }
   return d;
 }
 
-/// PCHIP value at x in the stencil's cell [xs[k], xs[k+1]] (m = 1..4 nodes).
-double pchip(const double* xs, const double* ys, std::size_t m, std::size_t k, double x) {
-  if (m == 1) return ys[0];
-  std::array<double, 3> h{}, d{};
+/// PCHIP value at x in the stencil's cell [xs[k], xs[k+1]] (m = 1..4 nodes); the node values
+/// ys and x may carry derivatives (Dual), the result then does.
+template <class Y, class S>
+auto pchip(const double* xs, const Y* ys, std::size_t m, std::size_t k, S x) {
+  using R = decltype(Y() * S());
+  if (m == 1) return R(ys[0]);
+  std::array<double, 3> h{};
+  std::array<Y, 3> d{};
   for (std::size_t j = 0; j + 1 < m; ++j) {
     h[j] = xs[j + 1] - xs[j];
     d[j] = (ys[j + 1] - ys[j]) / h[j];
   }
-  if (m == 2) return ys[0] + d[0] * (x - xs[0]);
-  double s0, s1;  // slopes at the cell's nodes k and k+1
+  if (m == 2) return R(ys[0] + d[0] * (x - xs[0]));
+  Y s0, s1;  // slopes at the cell's nodes k and k+1
   if (k > 0) {
     s0 = interior_slope(h[k - 1], d[k - 1], h[k], d[k]);
   } else {
@@ -162,16 +172,18 @@ double pchip(const double* xs, const double* ys, std::size_t m, std::size_t k, d
   } else {
     s1 = end_slope(h[k], d[k], h[k - 1], d[k - 1]);
   }
-  const double hk = h[k], t = (x - xs[k]) / hk;
-  const double t2 = t * t, t3 = t2 * t;
-  return (2 * t3 - 3 * t2 + 1) * ys[k] + (t3 - 2 * t2 + t) * hk * s0 +
-         (-2 * t3 + 3 * t2) * ys[k + 1] + (t3 - t2) * hk * s1;
+  const double hk = h[k];
+  const S t = (x - xs[k]) / hk;
+  const S t2 = t * t, t3 = t2 * t;
+  return R((2.0 * t3 - 3.0 * t2 + 1.0) * ys[k] + (t3 - 2.0 * t2 + t) * hk * s0 +
+           (-2.0 * t3 + 3.0 * t2) * ys[k + 1] + (t3 - t2) * hk * s1);
 }
 
 // ---- interpolation on one alpha slice ------------------------------------------------------
 
+template <class S>
 struct SlicePoint {
-  GridPosition mach, cmu;
+  GridPosition<S> mach, cmu;
 };
 
 double cell(const AirfoilTable& t, const std::vector<double>& column, std::size_t ia,
@@ -179,24 +191,27 @@ double cell(const AirfoilTable& t, const std::vector<double>& column, std::size_
   return column[(ia * t.mach.size() + im) * t.cmu.size() + ic];
 }
 
-double bilinear(const AirfoilTable& t, const std::vector<double>& column, std::size_t ia,
-                const SlicePoint& p) {
+template <class S>
+S bilinear(const AirfoilTable& t, const std::vector<double>& column, std::size_t ia,
+           const SlicePoint<S>& p) {
   const std::size_t im1 = std::min(p.mach.i + 1, t.mach.size() - 1);
   const std::size_t ic1 = std::min(p.cmu.i + 1, t.cmu.size() - 1);
-  const double tm = p.mach.t, tc = p.cmu.t;
-  const double low =
-      (1 - tc) * cell(t, column, ia, p.mach.i, p.cmu.i) + tc * cell(t, column, ia, p.mach.i, ic1);
-  const double high =
-      (1 - tc) * cell(t, column, ia, im1, p.cmu.i) + tc * cell(t, column, ia, im1, ic1);
-  return (1 - tm) * low + tm * high;
+  const S tm = p.mach.t, tc = p.cmu.t;
+  const S low =
+      (1.0 - tc) * cell(t, column, ia, p.mach.i, p.cmu.i) + tc * cell(t, column, ia, p.mach.i, ic1);
+  const S high =
+      (1.0 - tc) * cell(t, column, ia, im1, p.cmu.i) + tc * cell(t, column, ia, im1, ic1);
+  return (1.0 - tm) * low + tm * high;
 }
 
 /// Tensor-product PCHIP: along C_mu on each Mach node of the stencil, then along Mach.
-double monotone(const AirfoilTable& t, const std::vector<double>& column, std::size_t ia,
-                const SlicePoint& p) {
+template <class S>
+S monotone(const AirfoilTable& t, const std::vector<double>& column, std::size_t ia,
+           const SlicePoint<S>& p) {
   const Stencil sm = make_stencil(t.mach.size(), p.mach.i);
   const Stencil sc = make_stencil(t.cmu.size(), p.cmu.i);
-  std::array<double, 4> along_mach{}, row{};
+  std::array<S, 4> along_mach{};
+  std::array<double, 4> row{};
   for (std::size_t r = 0; r < sm.count; ++r) {
     for (std::size_t j = 0; j < sc.count; ++j) {
       row[j] = cell(t, column, ia, sm.first + r, sc.first + j);
@@ -206,8 +221,9 @@ double monotone(const AirfoilTable& t, const std::vector<double>& column, std::s
   return pchip(&t.mach[sm.first], along_mach.data(), sm.count, sm.k, p.mach.value);
 }
 
-double interpolate(const AirfoilTable& t, const std::vector<double>& column, std::size_t ia,
-                   const SlicePoint& p) {
+template <class S>
+S interpolate(const AirfoilTable& t, const std::vector<double>& column, std::size_t ia,
+              const SlicePoint<S>& p) {
   return t.interpolation == Interpolation::Monotone ? monotone(t, column, ia, p)
                                                     : bilinear(t, column, ia, p);
 }
@@ -224,15 +240,18 @@ std::vector<std::string> AirfoilTable::problems() const {
   return out;
 }
 
-AirfoilPoint lookup(const AirfoilTable& table, double mach, double cmu, double alpha_deg) {
+namespace {
+
+template <class S>
+AirfoilPointT<S> lookup_at(const AirfoilTable& table, S mach, S cmu, double alpha_deg) {
   // Cheap shape checks only; problems() is the full validation, run once when a table is read.
   const std::size_t cells = cell_count(table);
   if (cells == 0 || table.lift_slope.size() != cells || table.moment_slope.size() != cells) {
     throw Error(
         fmt::format("airfoil table '{}' is not usable: {}", table.name, joined_problems(table)));
   }
-  AirfoilPoint out{0.0, 0.0, false};
-  GridPosition a;
+  AirfoilPointT<S> out{0.0, 0.0, false};
+  GridPosition<double> a;
   if (table.alpha.size() == 1) {
     if (!(std::abs(alpha_deg - table.alpha[0]) <= 1e-9)) {
       throw Error(fmt::format(
@@ -242,7 +261,7 @@ AirfoilPoint lookup(const AirfoilTable& table, double mach, double cmu, double a
   } else {
     a = locate(table.alpha, alpha_deg, "alpha [deg]", table, out.clamped);
   }
-  SlicePoint p;
+  SlicePoint<S> p;
   p.mach = locate(table.mach, mach, "Mach", table, out.clamped);
   p.cmu = locate(table.cmu, cmu, "C_mu", table, out.clamped);
 
@@ -250,16 +269,31 @@ AirfoilPoint lookup(const AirfoilTable& table, double mach, double cmu, double a
   const std::size_t a1 = std::min(a.i + 1, table.alpha.size() - 1);
   for (const auto& [column, result] : {std::pair{&table.lift_slope, &out.lift_slope},
                                        std::pair{&table.moment_slope, &out.moment_slope}}) {
-    const double low = interpolate(table, *column, a.i, p);
-    const double high = a.t > 0.0 ? interpolate(table, *column, a1, p) : low;
+    const S low = interpolate(table, *column, a.i, p);
+    const S high = a.t > 0.0 ? interpolate(table, *column, a1, p) : low;
     *result = (1.0 - a.t) * low + a.t * high;
   }
   return out;
 }
 
+}  // namespace
+
+AirfoilPoint lookup(const AirfoilTable& table, double mach, double cmu, double alpha_deg) {
+  return lookup_at(table, mach, cmu, alpha_deg);
+}
+
+AirfoilPointT<Dual> lookup(const AirfoilTable& table, Dual mach, Dual cmu, double alpha_deg) {
+  return lookup_at(table, mach, cmu, alpha_deg);
+}
+
 AirfoilPoint Airfoil::at(double mach, double cmu, double alpha_deg) const {
   if (table) return lookup(*table, mach, cmu, alpha_deg);
   return AirfoilPoint{lift_slope, moment_slope, false};
+}
+
+AirfoilPointT<Dual> Airfoil::at(Dual mach, Dual cmu, double alpha_deg) const {
+  if (table) return lookup(*table, mach, cmu, alpha_deg);
+  return AirfoilPointT<Dual>{lift_slope, moment_slope, false};
 }
 
 double aero_center(const AirfoilPoint& p) {

@@ -97,15 +97,18 @@ double spanwise_factor(const Blowing& blowing, int element, int elements) {
   return (1.0 - t) * f[j] + t * f[j + 1];
 }
 
-double blowing_cmu(const Blowing& blowing, double mach, int element, int elements) {
-  auto per_mach2 = [&](double cmu_mach2) {
-    if (!(mach > 0.0)) {
+namespace {
+
+template <class S>
+S cmu_at(const Blowing& blowing, S mach, int element, int elements) {
+  auto per_mach2 = [&](double cmu_mach2) -> S {
+    if (!(value(mach) > 0.0)) {
       throw Error(fmt::format("blowing: schedule {} needs a normal Mach > 0, got {}",
-                              to_string(blowing.schedule), mach));
+                              to_string(blowing.schedule), value(mach)));
     }
     return cmu_mach2 / (mach * mach);
   };
-  double cmu = 0.0;
+  S cmu = 0.0;
   switch (blowing.schedule) {
     case BlowingSchedule::None:
       return 0.0;
@@ -121,6 +124,16 @@ double blowing_cmu(const Blowing& blowing, double mach, int element, int element
       break;
   }
   return cmu * spanwise_factor(blowing, element, elements);
+}
+
+}  // namespace
+
+double blowing_cmu(const Blowing& blowing, double mach, int element, int elements) {
+  return cmu_at(blowing, mach, element, elements);
+}
+
+Dual blowing_cmu(const Blowing& blowing, Dual mach, int element, int elements) {
+  return cmu_at(blowing, mach, element, elements);
 }
 
 }  // namespace ccflutter::aero

@@ -54,32 +54,52 @@ Eigen::Matrix<double, 3, 2> work_selection() {
 
 }  // namespace
 
-bool AeroelasticModel::shares_poles(const std::vector<aero::StripAero>& strips) {
+namespace {
+
+/// A double matrix as one of scalar S (constants: zero derivative).
+template <class S>
+auto as(const Eigen::MatrixXd& m) {
+  return m.template cast<S>();
+}
+
+}  // namespace
+
+template <class S>
+bool AeroelasticModel::shares_poles(const std::vector<aero::StripAeroT<S>>& strips) {
+  const auto diagonal_values = [](const aero::StripAeroT<S>& a) {
+    return Eigen::MatrixXd(values(a.A));
+  };
+  const Eigen::MatrixXd a0 = diagonal_values(strips.front());
   for (const auto& a : strips) {
-    const Eigen::MatrixXd& a0 = strips.front().A;
-    if (a.A.rows() != a0.rows() || !a.A.isDiagonal(0.0) || a.A.diagonal() != a0.diagonal())
+    const Eigen::MatrixXd ai = diagonal_values(a);
+    if (ai.rows() != a0.rows() || !ai.isDiagonal(0.0) || ai.diagonal() != a0.diagonal())
       return false;
   }
   return true;
 }
 
-void AeroelasticModel::add_direct_terms(const ModalStrip& st, const aero::StripAero& a,
-                                        ModalSystem& s) {
+template <class S>
+void AeroelasticModel::add_direct_terms(const ModalStrip& st, const aero::StripAeroT<S>& a,
+                                        ModalSystemT<S>& s) {
+  using Matrix = typename ModalSystemT<S>::Matrix;
   const Eigen::MatrixXd work = st.weight * st.shape.transpose() * work_selection();  // n x 2
-  s.K.noalias() -= work * a.Dr * st.shape;  // aerodynamic stiffness Ka moves to the left
-  s.C.noalias() -= work * a.Dv * st.shape;  // aerodynamic damping Ca
-  s.M.noalias() -= work * a.Da * st.shape;  // apparent mass
+  const Matrix w = as<S>(work), shape = as<S>(st.shape);
+  s.K.noalias() -= w * a.Dr * shape;  // aerodynamic stiffness Ka moves to the left
+  s.C.noalias() -= w * a.Dv * shape;  // aerodynamic damping Ca
+  s.M.noalias() -= w * a.Da * shape;  // apparent mass
 }
 
-void AeroelasticModel::stack_states(const std::vector<aero::StripAero>& strips,
-                                    ModalSystem& s) const {
+template <class S>
+void AeroelasticModel::stack_states(const std::vector<aero::StripAeroT<S>>& strips,
+                                    ModalSystemT<S>& s) const {
+  using Matrix = typename ModalSystemT<S>::Matrix;
   const int n = modes();
   int states = 0;
   for (const auto& a : strips) states += static_cast<int>(a.A.rows());
-  s.F = Eigen::MatrixXd::Zero(n, states);
-  s.A = Eigen::MatrixXd::Zero(states, states);
-  s.G1 = Eigen::MatrixXd::Zero(states, n);
-  s.G2 = Eigen::MatrixXd::Zero(states, n);
+  s.F = Matrix::Zero(n, states);
+  s.A = Matrix::Zero(states, states);
+  s.G1 = Matrix::Zero(states, n);
+  s.G2 = Matrix::Zero(states, n);
   int offset = 0;
   for (std::size_t e = 0; e < strips_.size(); ++e) {
     const auto& st = strips_[e];
@@ -87,10 +107,12 @@ void AeroelasticModel::stack_states(const std::vector<aero::StripAero>& strips,
     add_direct_terms(st, a, s);
     const int k = static_cast<int>(a.A.rows());
     if (k > 0) {
-      s.F.middleCols(offset, k) = st.weight * st.shape.transpose() * work_selection() * a.C;
+      const Matrix shape = as<S>(st.shape);
+      const Eigen::MatrixXd work = st.weight * st.shape.transpose() * work_selection();
+      s.F.middleCols(offset, k) = as<S>(work) * a.C;
       s.A.block(offset, offset, k, k) = a.A;
-      s.G1.middleRows(offset, k) = a.Br * st.shape;
-      s.G2.middleRows(offset, k) = a.Bv * st.shape;
+      s.G1.middleRows(offset, k) = a.Br * shape;
+      s.G2.middleRows(offset, k) = a.Bv * shape;
     }
     offset += k;
   }
@@ -100,14 +122,16 @@ void AeroelasticModel::stack_states(const std::vector<aero::StripAero>& strips,
 // xi_j = sum_e F_e[:, j] x_ej, obeys xi_j' = lambda_j xi_j + R1_j z + R2_j z' with
 // R_j = sum_e F_e[:, j] G_e[j, :]: n states per pole carry the whole transfer function exactly
 // (the other strip states are hidden modes at lambda_j that no force sees).
-void AeroelasticModel::aggregate_states(const std::vector<aero::StripAero>& strips,
-                                        ModalSystem& s) const {
+template <class S>
+void AeroelasticModel::aggregate_states(const std::vector<aero::StripAeroT<S>>& strips,
+                                        ModalSystemT<S>& s) const {
+  using Matrix = typename ModalSystemT<S>::Matrix;
   const int n = modes();
   const int poles = static_cast<int>(strips.front().A.rows());
-  s.F = Eigen::MatrixXd::Zero(n, poles * n);
-  s.A = Eigen::MatrixXd::Zero(poles * n, poles * n);
-  s.G1 = Eigen::MatrixXd::Zero(poles * n, n);
-  s.G2 = Eigen::MatrixXd::Zero(poles * n, n);
+  s.F = Matrix::Zero(n, poles * n);
+  s.A = Matrix::Zero(poles * n, poles * n);
+  s.G1 = Matrix::Zero(poles * n, n);
+  s.G2 = Matrix::Zero(poles * n, n);
   s.block_poles.resize(poles);
   for (int j = 0; j < poles; ++j) {
     s.F.middleCols(j * n, n).setIdentity();
@@ -118,8 +142,10 @@ void AeroelasticModel::aggregate_states(const std::vector<aero::StripAero>& stri
     const auto& st = strips_[e];
     const auto& a = strips[e];
     add_direct_terms(st, a, s);
-    const Eigen::MatrixXd force = st.weight * st.shape.transpose() * work_selection() * a.C;  // n x poles
-    const Eigen::MatrixXd g1 = a.Br * st.shape, g2 = a.Bv * st.shape;                      // poles x n
+    const Matrix shape = as<S>(st.shape);
+    const Eigen::MatrixXd work = st.weight * st.shape.transpose() * work_selection();
+    const Matrix force = as<S>(work) * a.C;                   // n x poles
+    const Matrix g1 = a.Br * shape, g2 = a.Bv * shape;       // poles x n
     for (int j = 0; j < poles; ++j) {
       s.G1.middleRows(j * n, n).noalias() += force.col(j) * g1.row(j);
       s.G2.middleRows(j * n, n).noalias() += force.col(j) * g2.row(j);
@@ -131,13 +157,16 @@ void AeroelasticModel::aggregate_states(const std::vector<aero::StripAero>& stri
 // of Eq. 14-15 become sum_ab P(a,b) Gamma_ab with 3 x 3 coefficient matrices P (one column of
 // coefficients per matrix wanted, all in one product with the stacked Gamma), and the aggregated
 // states of aggregate_states() follow the same way.
-void AeroelasticModel::assemble_uniform(const aero::StripAero& a, ModalSystem& s, bool state_blocks) const {
+template <class S>
+void AeroelasticModel::assemble_uniform(const aero::StripAeroT<S>& a, ModalSystemT<S>& s,
+                                        bool state_blocks) const {
+  using Matrix = typename ModalSystemT<S>::Matrix;
   const int n = modes();
   const int poles = static_cast<int>(a.A.rows());
-  const Eigen::Matrix<double, 3, 2> sel = work_selection();
+  const Eigen::Matrix<S, 3, 2> sel = work_selection().cast<S>();
   // Coefficients: Ka, Ca, apparent mass, then per pole the inputs from z and from z'.
-  Eigen::MatrixXd P(9, 3 + 2 * poles);
-  const auto put = [&](int column, const Eigen::Matrix3d& m) {
+  Matrix P(9, 3 + 2 * poles);
+  const auto put = [&](int column, const Eigen::Matrix<S, 3, 3>& m) {
     for (int i = 0; i < 3; ++i)
       for (int k = 0; k < 3; ++k) P(3 * i + k, column) = m(i, k);
   };
@@ -145,12 +174,12 @@ void AeroelasticModel::assemble_uniform(const aero::StripAero& a, ModalSystem& s
   put(1, sel * a.Dv);
   put(2, sel * a.Da);
   for (int j = 0; j < poles; ++j) {
-    const Eigen::Vector3d force = sel * a.C.col(j);
+    const Eigen::Matrix<S, 3, 1> force = sel * a.C.col(j);
     put(3 + j, force * a.Br.row(j));
     put(3 + poles + j, force * a.Bv.row(j));
   }
-  const Eigen::MatrixXd integrals = gamma_ * P;  // n^2 x (3 + 2 poles)
-  const auto matrix = [&](int column) { return Eigen::Map<const Eigen::MatrixXd>(integrals.col(column).data(), n, n); };
+  const Matrix integrals = as<S>(gamma_) * P;  // n^2 x (3 + 2 poles)
+  const auto matrix = [&](int column) { return Eigen::Map<const Matrix>(integrals.col(column).data(), n, n); };
   s.K -= matrix(0);
   s.C -= matrix(1);
   s.M -= matrix(2);
@@ -163,8 +192,8 @@ void AeroelasticModel::assemble_uniform(const aero::StripAero& a, ModalSystem& s
     s.G2.middleRows(j * n, n) = matrix(3 + poles + j);
   }
   if (!state_blocks) return;
-  s.F = Eigen::MatrixXd::Zero(n, poles * n);
-  s.A = Eigen::MatrixXd::Zero(poles * n, poles * n);
+  s.F = Matrix::Zero(n, poles * n);
+  s.A = Matrix::Zero(poles * n, poles * n);
   for (int j = 0; j < poles; ++j) {
     s.F.middleCols(j * n, n).setIdentity();
     s.A.block(j * n, j * n, n, n).diagonal().setConstant(a.A(j, j));
@@ -178,25 +207,36 @@ bool AeroelasticModel::uniform_span() const {
 }
 
 ModalSystem AeroelasticModel::modal_system(double velocity, double density_factor, bool state_blocks) const {
+  return build<double>(velocity, density_factor, state_blocks);
+}
+
+ModalSystemT<Dual> AeroelasticModel::modal_system_derivative(double velocity, double density_factor,
+                                                             FlightRate rate, bool state_blocks) const {
+  return build<Dual>(Dual(velocity, rate.velocity), Dual(density_factor, rate.density_factor), state_blocks);
+}
+
+template <class S>
+ModalSystemT<S> AeroelasticModel::build(S velocity, S density_factor, bool state_blocks) const {
+  using Matrix = typename ModalSystemT<S>::Matrix;
   const CaseDefinition& c = definition_;
   const int n = modes();
   const bool section = c.support == Support::Section;
   const double sweep = section ? 0.0 : c.wing.sweep;
-  const double rho = c.flight.density * density_factor;
-  const double vn = velocity * std::cos(sweep);
-  const double mach = vn / c.flight.speed_of_sound;
+  const S rho = c.flight.density * density_factor;
+  const S vn = velocity * std::cos(sweep);
+  const S mach = vn / c.flight.speed_of_sound;
   const aero::StripGeometry geometry{c.wing.chord, c.wing.elastic_axis, sweep};
-  const aero::SectionFlow flow{vn, mach, c.wing.chord, rho};
+  const aero::SectionFlowT<S> flow{vn, mach, c.wing.chord, rho};
 
-  ModalSystem s;
-  s.notes.mach = mach;
+  ModalSystemT<S> s;
+  s.notes.mach = value(mach);
   AeroModel model = c.aero.model;
-  if (model == AeroModel::Leishman && mach < aero::kLeishmanMinMach) {
+  if (model == AeroModel::Leishman && value(mach) < aero::kLeishmanMinMach) {
     if (c.aero.low_mach == LowMachPolicy::Error)
       throw Error(fmt::format(
           "normal Mach {:.4f} at V = {} is below {}, the lower limit of the compressible "
           "(Leishman) model; start the sweep at V >= {:.4g} or set aero.low_mach: incompressible",
-          mach, velocity, aero::kLeishmanMinMach,
+          value(mach), value(velocity), aero::kLeishmanMinMach,
           aero::kLeishmanMinMach * c.flight.speed_of_sound / std::cos(sweep)));
     model = AeroModel::Wagner;
     s.notes.incompressible = true;
@@ -204,35 +244,36 @@ ModalSystem AeroelasticModel::modal_system(double velocity, double density_facto
 
   // Structure: mass-normalised modes, K = diag(w^2), optional modal structural damping.
   const Eigen::VectorXd w = natural_frequencies();
-  s.M = Eigen::MatrixXd::Identity(n, n);
-  s.K = w.array().square().matrix().asDiagonal();
-  s.C = Eigen::MatrixXd::Zero(n, n);
+  s.M = Matrix::Identity(n, n);
+  s.K = as<S>(Eigen::MatrixXd(w.array().square().matrix().asDiagonal()));
+  s.C = Matrix::Zero(n, n);
   if (c.damping_model == StructuralDampingModel::Modal)
-    s.C.diagonal() = 2.0 * c.structural_damping * w;
+    s.C.diagonal() = (2.0 * c.structural_damping * w).template cast<S>();
 
   const int elements = section ? 1 : c.wing.elements;
   // Reduced solver with the same aerodynamics on every strip: one section model, O(1) assembly.
   const bool one_model = c.solver == SolverKind::Reduced && uniform_span();
-  std::vector<aero::StripAero> strip_models;
+  std::vector<aero::StripAeroT<S>> strip_models;
   strip_models.reserve(one_model ? 1 : strips_.size());
   bool first = true;
   for (const auto& st : strips_) {
     if (one_model && !first) break;
-    const double cmu = section ? 0.0 : aero::blowing_cmu(c.blowing, mach, st.element, elements);
-    const aero::AirfoilPoint point = c.airfoil.at(mach, cmu, c.flight.alpha_deg);
-    aero::SectionAirfoil airfoil{point.lift_slope, point.moment_slope, point.lift_slope};
+    const S cmu = section ? S(0.0) : aero::blowing_cmu(c.blowing, mach, st.element, elements);
+    const aero::AirfoilPointT<S> point = c.airfoil.at(mach, cmu, c.flight.alpha_deg);
+    aero::SectionAirfoilT<S> airfoil{point.lift_slope, point.moment_slope, point.lift_slope};
     if (c.aero.pitch_rate_moment == PitchRateMoment::Unblown)
-      airfoil.pitch_rate_lift_slope = c.airfoil.at(mach, 0.0, c.flight.alpha_deg).lift_slope;
+      airfoil.pitch_rate_lift_slope = c.airfoil.at(mach, S(0.0), c.flight.alpha_deg).lift_slope;
+    const double cmu_v = value(cmu), lift_v = value(point.lift_slope);
     s.notes.clamped = s.notes.clamped || point.clamped;
-    s.notes.cmu_min = first ? cmu : std::min(s.notes.cmu_min, cmu);
-    s.notes.cmu_max = first ? cmu : std::max(s.notes.cmu_max, cmu);
-    s.notes.lift_slope_min = first ? point.lift_slope : std::min(s.notes.lift_slope_min, point.lift_slope);
-    s.notes.lift_slope_max = first ? point.lift_slope : std::max(s.notes.lift_slope_max, point.lift_slope);
+    s.notes.cmu_min = first ? cmu_v : std::min(s.notes.cmu_min, cmu_v);
+    s.notes.cmu_max = first ? cmu_v : std::max(s.notes.cmu_max, cmu_v);
+    s.notes.lift_slope_min = first ? lift_v : std::min(s.notes.lift_slope_min, lift_v);
+    s.notes.lift_slope_max = first ? lift_v : std::max(s.notes.lift_slope_max, lift_v);
     first = false;
     strip_models.push_back(aero::strip_aero(model, airfoil, flow, geometry, c.aero.coefficients));
   }
 
-  if (one_model && strip_models.front().A.isDiagonal(0.0)) {
+  if (one_model && Eigen::MatrixXd(values(strip_models.front().A)).isDiagonal(0.0)) {
     assemble_uniform(strip_models.front(), s, state_blocks);
   } else {
     if (one_model) {  // (not reached with the models of aero/: their A is diagonal)
@@ -245,9 +286,10 @@ ModalSystem AeroelasticModel::modal_system(double velocity, double density_facto
   }
 
   if (c.tail && c.support == Support::Aircraft) {
-    const aero::TailLoads t = aero::tail_loads(*c.tail, velocity, rho);
-    s.K.noalias() -= rigid_rows_.transpose() * t.stiffness * rigid_rows_;
-    s.C.noalias() -= rigid_rows_.transpose() * t.damping * rigid_rows_;
+    const aero::TailLoadsT<S> t = aero::tail_loads(*c.tail, velocity, rho);
+    const Matrix rows = as<S>(rigid_rows_);
+    s.K.noalias() -= rows.transpose() * t.stiffness * rows;
+    s.C.noalias() -= rows.transpose() * t.damping * rows;
   }
   return s;
 }

@@ -15,6 +15,24 @@ using Eigen::VectorXd;
 
 RootSet FunctionFamily::roots(double, const RationalForm& form) const { return all_roots(form); }
 
+RationalForm RootFamily::form_with_derivative(double t) const {
+  RationalForm f = form(t);
+  const double h = 1e-5 * std::max(std::abs(t), 1.0);
+  const RationalForm a = form(t - h), b = form(t + h);
+  if (a.poles.size() != f.poles.size() || b.poles.size() != f.poles.size())
+    throw NumericalError("form_with_derivative: the family's poles change in number");
+  FormDerivative d;
+  d.M = (b.M - a.M) / (2 * h);
+  d.C = (b.C - a.C) / (2 * h);
+  d.K = (b.K - a.K) / (2 * h);
+  for (std::size_t j = 0; j < f.poles.size(); ++j) {
+    d.poles.push_back((b.poles[j] - a.poles[j]) / (2 * h));
+    d.Q.push_back((b.Q[j] - a.Q[j]) / (2 * h));
+  }
+  f.derivative = std::move(d);
+  return f;
+}
+
 void ContinuationCounts::add(const ContinuationCounts& o) {
   knots += o.knots;
   rejected += o.rejected;
@@ -93,11 +111,6 @@ Continuation::Continuation(const RootFamily& family, ContinuationOptions options
                            TrackingOptions tracking)
     : family_(family), options_(options), tracker_(tracking, 1e3 * options.scale) {}
 
-double Continuation::derivative_delta(double t) const {
-  const double delta = options_.derivative_step;
-  return t + delta > options_.t_end ? -delta : delta;
-}
-
 // ------------------------------------------------------------------ prediction
 
 namespace {
@@ -165,9 +178,8 @@ struct Solved {
 
 std::optional<TrackState> Continuation::correct(const TrackState& predicted,
                                                 const RationalForm& form,
-                                                const RationalForm* shifted, int mode) const {
+                                                bool slopes, int mode) const {
   const double scale = options_.scale;
-  const double delta = shifted ? derivative_delta(predicted.t) : 0.0;
   TrackState s = predicted;
   s.notes = form.notes;
   for (std::size_t i = 0; i < predicted.roots.size(); ++i) {
@@ -236,9 +248,9 @@ std::optional<TrackState> Continuation::correct(const TrackState& predicted,
       }
     }
     if (!ok) return std::nullopt;
-    if (shifted) {
-      out.root.dp = root_derivative(form, *shifted, delta, out.newton[0]);
-      if (out.root.has_partner) out.root.dpartner = root_derivative(form, *shifted, delta, out.newton[1]);
+    if (slopes) {
+      out.root.dp = root_derivative(form, out.newton[0]);
+      if (out.root.has_partner) out.root.dpartner = root_derivative(form, out.newton[1]);
       out.root.has_derivative = std::isfinite(std::abs(out.root.dp)) && std::isfinite(std::abs(out.root.dpartner));
     }
     s.roots[i] = std::move(out.root);
@@ -247,7 +259,7 @@ std::optional<TrackState> Continuation::correct(const TrackState& predicted,
 }
 
 TrackState Continuation::eigen_step(const TrackState& from, const TrackState* before, double t,
-                                    const RationalForm& form, const RationalForm& shifted) const {
+                                    const RationalForm& form) const {
   const RootEvaluator eval = [&](double at) {
     ++counts_.eigen_solves;
     return at == t ? family_.roots(t, form) : family_.roots(at, family_.form(at));
@@ -257,7 +269,8 @@ TrackState Continuation::eigen_step(const TrackState& from, const TrackState* be
   s.notes = form.notes;
   s.eigen = true;
   // Polish every root on the rational form; the slopes from its left and right vectors.
-  const double scale = options_.scale, delta = derivative_delta(t);
+  const double scale = options_.scale;
+  const bool slopes = form.derivative.has_value();
   for (auto& r : s.roots) {
     const auto polish = [&](Complex& p, VectorXcd& z, Complex& dp) {
       const NewtonRoot n = newton_root(form, p, z,
@@ -269,7 +282,7 @@ TrackState Continuation::eigen_step(const TrackState& from, const TrackState* be
       }
       p = n.p;
       z = n.z;
-      dp = root_derivative(form, shifted, delta, n);
+      dp = slopes ? root_derivative(form, n) : kUnbounded;
       return n.residual;
     };
     r.residual = polish(r.p, r.z, r.dp);
@@ -344,13 +357,12 @@ std::vector<TrackState> Continuation::run(TrackState start) {
   std::vector<TrackState> knots;
   {
     start.t = o.t_begin;
-    const RationalForm form = family_.form(o.t_begin);
-    const RationalForm shifted = family_.form(o.t_begin + derivative_delta(o.t_begin));
-    auto polished = correct(start, form, &shifted, -1);
+    const RationalForm form = family_.form_with_derivative(o.t_begin);
+    auto polished = correct(start, form, true, -1);
     bool ok = polished.has_value();
     if (ok)
       for (const auto& r : polished->roots) ok = ok && r.has_derivative;
-    TrackState s = ok ? std::move(*polished) : eigen_step(start, nullptr, o.t_begin, form, shifted);
+    TrackState s = ok ? std::move(*polished) : eigen_step(start, nullptr, o.t_begin, form);
     if (!ok) ++counts_.eigen_steps;
     if (o.parity) s.parity = zero_crossing_sign(form);
     knots.push_back(std::move(s));
@@ -378,19 +390,18 @@ std::vector<TrackState> Continuation::run(TrackState start) {
     }
     if (t + h >= o.t_end - 1e-9 * range) h = o.t_end - t;
     const double tb = t + h;
-    const RationalForm form = family_.form(tb);
-    const RationalForm shifted = family_.form(tb + derivative_delta(tb));
+    const RationalForm form = family_.form_with_derivative(tb);
     const TrackState predicted = predict(last, before, tb);
     std::optional<TrackState> got;
     if (o.eigen_every_step)
-      got = eigen_step(last, before, tb, form, shifted);
+      got = eigen_step(last, before, tb, form);
     else
-      got = correct(predicted, form, &shifted, -1);
+      got = correct(predicted, form, true, -1);
     double ratio = kUnbounded;
     bool ok = got && acceptable(last, predicted, *got, form, &ratio);
     const bool forced = !ok && (rejections + 1 >= kMaxRejections || h <= o.min_step);
     if (forced && !o.eigen_every_step) {
-      got = eigen_step(last, before, tb, form, shifted);
+      got = eigen_step(last, before, tb, form);
       ++counts_.eigen_steps;
       ok = true;
     } else if (forced) {
@@ -446,15 +457,12 @@ std::optional<TrackState> Continuation::evaluate(const TrackState& a, const Trac
   ++counts_.evaluations;
   if (t == a.t && (!slopes || a.roots.empty() || a.roots.front().has_derivative)) return a;
   if (t == b.t && (!slopes || b.roots.empty() || b.roots.front().has_derivative)) return b;
-  const RationalForm form = family_.form(t);
-  std::optional<RationalForm> shifted;
-  if (slopes) shifted = family_.form(t + derivative_delta(t));
+  const RationalForm form = slopes ? family_.form_with_derivative(t) : family_.form(t);
   const TrackState predicted = predict(a, &b, t);
   std::optional<TrackState> got;
-  if (!options_.eigen_every_step) got = correct(predicted, form, shifted ? &*shifted : nullptr, mode);
+  if (!options_.eigen_every_step) got = correct(predicted, form, slopes, mode);
   if (!got) {
-    const RationalForm& sh = shifted ? *shifted : form;
-    TrackState e = eigen_step(predicted, nullptr, t, form, sh);
+    TrackState e = eigen_step(predicted, nullptr, t, form);
     if (!slopes)
       for (auto& r : e.roots) r.has_derivative = false;
     got = std::move(e);

@@ -390,9 +390,7 @@ class EventFinder {
       return;
     }
     // The root at zero there: its vector names the branch, its slope says onset or recovery.
-    const RationalForm form = locus_.form(z.x);
-    const double delta = 1e-8 * std::max(std::abs(z.x), 1.0);
-    const RationalForm shifted = locus_.form(z.x + delta);
+    const RationalForm form = locus_.form_with_derivative(z.x);
     const Eigen::VectorXcd x = zero_root_vector(form).cast<Complex>();
     const NewtonRoot r = newton_root(form, 0.0, x, {true, 1e3 * locus_.scale(), 12, locus_.scale()});
     if (!r.converged()) {
@@ -400,7 +398,7 @@ class EventFinder {
           fmt::format("a real root crosses zero near V = {} but cannot be followed there", z.x));
       return;
     }
-    const double slope = root_derivative(form, shifted, delta, r).real();
+    const double slope = root_derivative(form, r).real();
     const std::string mode = dominant_label(locus_, r.z);
     if (z.status != Convergence::Converged)
       out_.notes.push_back(fmt::format("a divergence crossing ({}) near V = {:.7g} was not refined to {:g}: {}",

@@ -30,6 +30,12 @@ RationalForm AirspeedFamily::form(double velocity) const {
   return rational_form(model_.modal_system(velocity, 1.0, false), neutral_, velocity);
 }
 
+RationalForm AirspeedFamily::form_with_derivative(double velocity) const {
+  return rational_form(model_.modal_system(velocity, 1.0, false),
+                       model_.modal_system_derivative(velocity, 1.0, {1.0, 0.0}, false), neutral_,
+                       velocity, 1.0);
+}
+
 RootSet AirspeedFamily::roots(double velocity, const RationalForm& form) const {
   return roots_in_form_coordinates(model_.modal_system(velocity), velocity, neutral_, form);
 }
@@ -39,6 +45,12 @@ DensityFamily::DensityFamily(const AeroelasticModel& model, double velocity)
 
 RationalForm DensityFamily::form(double s) const {
   return rational_form(model_.modal_system(velocity_, s * s, false), neutral_, velocity_);
+}
+
+RationalForm DensityFamily::form_with_derivative(double s) const {
+  return rational_form(model_.modal_system(velocity_, s * s, false),
+                       model_.modal_system_derivative(velocity_, s * s, {0.0, 2.0 * s}, false),
+                       neutral_, velocity_, 0.0);
 }
 
 RootSet DensityFamily::roots(double s, const RationalForm& form) const {
@@ -85,7 +97,6 @@ RootLocus::RootLocus(const AeroelasticModel& model, std::vector<double> velociti
   o.scale = scale_;
   o.max_step = range > 0 ? range / 8 : 1.0;
   o.min_step = range > 0 ? 1e-7 * range : 1.0;
-  o.derivative_step = 1e-8 * std::max(std::abs(v0), std::abs(v1));
   o.parity = true;
   o.accuracy = model.definition().tracking.step_accuracy;
   o.eigen_every_step = model.definition().solver == SolverKind::Full;
@@ -182,7 +193,6 @@ TrackState RootLocus::start_at_first_airspeed() {
   o.scale = scale_;
   o.max_step = 0.25;
   o.min_step = 1e-7;
-  o.derivative_step = 1e-8;
   o.accuracy = tracking.step_accuracy;
   o.eigen_every_step = model_.definition().solver == SolverKind::Full;
   Continuation continuation(density, o, tracking);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -197,30 +198,39 @@ bool RationalForm::finite() const {
   return true;
 }
 
-RationalForm rational_form(const ModalSystem& s, const std::optional<NeutralSubspace>& neutral,
-                           double velocity) {
+namespace {
+
+/// The matrices of a rational form in scalar S (Dual: with their derivatives).
+template <class S>
+struct FormParts {
+  using Matrix = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
+  Matrix M, C, K;
+  std::vector<S> poles;
+  std::vector<Matrix> Q;
+};
+
+template <class S>
+FormParts<S> form_parts(const ModalSystemT<S>& s, const std::optional<NeutralSubspace>& neutral,
+                        S velocity) {
+  using Matrix = typename FormParts<S>::Matrix;
   const int n = s.modes();
   // Group the states by pole: R1_j = sum F[:,k] G1[k,:], R2_j = sum F[:,k] G2[k,:] over the states
   // k at lambda_j, so that T(p) = p^2 M + p C + K - sum_j (R1_j + p R2_j) / (p - lambda_j).
-  std::vector<double> poles;
-  std::vector<MatrixXd> R1, R2;
+  std::vector<S> poles;
+  std::vector<Matrix> R1, R2;
   const std::size_t expected = s.block_poles.empty() ? 8 : s.block_poles.size();
   poles.reserve(expected);
   R1.reserve(expected);
   R2.reserve(expected);
-  const auto pole_index = [&](double pole) {
-    const auto it = std::find(poles.begin(), poles.end(), pole);
-    if (it != poles.end()) return static_cast<std::size_t>(it - poles.begin());
-    poles.push_back(pole);
-    R1.push_back(MatrixXd::Zero(n, n));
-    R2.push_back(MatrixXd::Zero(n, n));
-    return poles.size() - 1;
+  // Poles are grouped by value (equal values have equal derivatives: the same formula).
+  const auto find_pole = [&](const S& pole) {
+    return std::find_if(poles.begin(), poles.end(), [&](const S& q) { return value(q) == value(pole); });
   };
   if (!s.block_poles.empty()) {
     // Aggregated layout (F = [I ... I], A = diag(lambda_j I)): R_j are the blocks of G.
     for (std::size_t b = 0; b < s.block_poles.size(); ++b) {
       const auto rows = static_cast<Eigen::Index>(b) * n;
-      const auto it = std::find(poles.begin(), poles.end(), s.block_poles[b]);
+      const auto it = find_pole(s.block_poles[b]);
       if (it == poles.end()) {
         poles.push_back(s.block_poles[b]);
         R1.emplace_back(s.G1.middleRows(rows, n));
@@ -231,26 +241,33 @@ RationalForm rational_form(const ModalSystem& s, const std::optional<NeutralSubs
       }
     }
   } else {
-    if (!s.A.isDiagonal(0.0))
+    if (!Eigen::MatrixXd(values(s.A)).isDiagonal(0.0))
       throw NumericalError("the aerodynamic state matrix is not diagonal (no rational form)");
     for (int k = 0; k < s.states(); ++k) {
-      const std::size_t j = pole_index(s.A(k, k));
+      const auto it = find_pole(s.A(k, k));
+      std::size_t j = static_cast<std::size_t>(it - poles.begin());
+      if (it == poles.end()) {
+        poles.push_back(s.A(k, k));
+        R1.push_back(Matrix::Zero(n, n));
+        R2.push_back(Matrix::Zero(n, n));
+        j = poles.size() - 1;
+      }
       R1[j].noalias() += s.F.col(k) * s.G1.row(k);
       R2[j].noalias() += s.F.col(k) * s.G2.row(k);
     }
   }
-  RationalForm f;
+  FormParts<S> f;
   f.M = s.M;
   f.C = s.C;
   f.K = s.K;
-  f.notes = s.notes;
   if (neutral) {
     // Columns of the altitude and climb directions divided by p (file comment):
     //   a(p) = T(p) U / p = p M U + C U - sum R2_j U / (p - lambda_j)        (K U = R1_j U = 0)
     //   b(p) = (T(p) P + V a(p)) / p = p M P + C P + V M U - sum R2_j P / (p - lambda_j)
     // (the climb has no angle of attack: K P + V C U = 0 and R1_j P + V R2_j U = 0).
-    const VectorXd& U = neutral->plunge;
-    const VectorXd& P = neutral->pitch;
+    using Vector = Eigen::Matrix<S, Eigen::Dynamic, 1>;
+    const Vector U = neutral->plunge.cast<S>();
+    const Vector P = neutral->pitch.cast<S>();
     f.K.col(0) = s.C * U;
     f.K.col(1) = s.C * P + velocity * (s.M * U);
     f.C.col(0) = s.M * U;
@@ -263,10 +280,6 @@ RationalForm rational_form(const ModalSystem& s, const std::optional<NeutralSubs
       R2[j].col(0).setZero();
       R2[j].col(1).setZero();
     }
-    f.deflated = true;
-    f.velocity = velocity;
-    f.plunge = U;
-    f.pitch = P;
   }
   // (R1 + p R2) / (p - lambda) = R2 + (R1 + lambda R2) / (p - lambda).
   f.poles = poles;
@@ -276,12 +289,67 @@ RationalForm rational_form(const ModalSystem& s, const std::optional<NeutralSubs
     R1[j] += poles[j] * R2[j];
     f.Q.push_back(std::move(R1[j]));
   }
+  return f;
+}
+
+void check_form_finite(const RationalForm& f, double velocity) {
   if (!f.finite())
     throw NumericalError(fmt::format(
         "the aeroelastic matrices at V = {} have non-finite entries (overflow: check the air "
         "density, airspeeds and airfoil slopes)",
         velocity));
+}
+
+}  // namespace
+
+RationalForm rational_form(const ModalSystem& s, const std::optional<NeutralSubspace>& neutral,
+                           double velocity) {
+  FormParts<double> parts = form_parts(s, neutral, velocity);
+  RationalForm f;
+  f.M = std::move(parts.M);
+  f.C = std::move(parts.C);
+  f.K = std::move(parts.K);
+  f.poles = std::move(parts.poles);
+  f.Q = std::move(parts.Q);
+  f.notes = s.notes;
+  if (neutral) {
+    f.deflated = true;
+    f.velocity = velocity;
+    f.plunge = neutral->plunge;
+    f.pitch = neutral->pitch;
+  }
+  check_form_finite(f, velocity);
   return f;
+}
+
+RationalForm rational_form(const ModalSystem& s, const ModalSystemT<Dual>& derivative,
+                           const std::optional<NeutralSubspace>& neutral, double velocity,
+                           double velocity_rate) {
+  RationalForm f = rational_form(s, neutral, velocity);
+  const FormParts<Dual> d = form_parts(derivative, neutral, Dual(velocity, velocity_rate));
+  if (d.poles.size() != f.poles.size())
+    throw std::logic_error("rational_form: the derivative system has other poles");
+  FormDerivative t;
+  t.M = derivatives(d.M);
+  t.C = derivatives(d.C);
+  t.K = derivatives(d.K);
+  for (std::size_t j = 0; j < d.poles.size(); ++j) {
+    t.poles.push_back(d.poles[j].d);
+    t.Q.emplace_back(derivatives(d.Q[j]));
+  }
+  f.derivative = std::move(t);
+  if (!f.derivative->finite())
+    throw NumericalError(fmt::format(
+        "the airspeed derivative of the aeroelastic matrices at V = {} has non-finite entries",
+        velocity));
+  return f;
+}
+
+bool FormDerivative::finite() const {
+  if (!M.allFinite() || !C.allFinite() || !K.allFinite()) return false;
+  for (std::size_t j = 0; j < poles.size(); ++j)
+    if (!std::isfinite(poles[j]) || !Q[j].allFinite()) return false;
+  return true;
 }
 
 namespace {
@@ -333,7 +401,25 @@ void RationalForm::evaluate(Complex p, Matrix& T, Matrix& dT, Matrix& d2T) const
   }
 }
 
+template <class Matrix>
+void RationalForm::evaluate_derivative(Complex p, Matrix& Tt) const {
+  if (!derivative) throw std::logic_error("RationalForm::evaluate_derivative: the form has no derivative");
+  const FormDerivative& d = *derivative;
+  // T_t = p^2 M' + p C' + K' - sum_j [Q_j' / (p - lambda_j) + Q_j lambda_j' / (p - lambda_j)^2].
+  Tt.setZero(modes(), modes());
+  add_scaled(Tt, p * p, d.M);
+  add_scaled(Tt, p, d.C);
+  Tt.real() += d.K;
+  for (std::size_t j = 0; j < poles.size(); ++j) {
+    const Complex c = inverse(p - poles[j]);
+    add_scaled(Tt, -c, d.Q[j]);
+    add_scaled(Tt, -c * c * d.poles[j], Q[j]);
+  }
+}
+
 using SmallMatrix = Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic, 0, 8, 8>;
+template void RationalForm::evaluate_derivative(Complex, MatrixXcd&) const;
+template void RationalForm::evaluate_derivative(Complex, SmallMatrix&) const;
 template void RationalForm::evaluate(Complex, MatrixXcd&) const;
 template void RationalForm::evaluate(Complex, MatrixXcd&, MatrixXcd&) const;
 template void RationalForm::evaluate(Complex, MatrixXcd&, MatrixXcd&, MatrixXcd&) const;
@@ -642,6 +728,25 @@ Complex root_derivative(const RationalForm& form, const RationalForm& shifted, d
                         const NewtonRoot& root) {
   return form.modes() <= 8 ? derivative_with<SmallMatrix>(form, shifted, delta, root)
                            : derivative_with<MatrixXcd>(form, shifted, delta, root);
+}
+
+namespace {
+
+template <class Mat>
+Complex analytic_derivative_with(const RationalForm& form, const NewtonRoot& root) {
+  Mat Tt;
+  form.evaluate_derivative(root.p, Tt);
+  const VectorXcd Ttz = Tt * root.z;
+  Complex dp = -root.y.dot(Ttz);  // -y^H (T_t z)
+  if (root.p.imag() == 0.0) dp = dp.real();
+  return dp;
+}
+
+}  // namespace
+
+Complex root_derivative(const RationalForm& form, const NewtonRoot& root) {
+  return form.modes() <= 8 ? analytic_derivative_with<SmallMatrix>(form, root)
+                           : analytic_derivative_with<MatrixXcd>(form, root);
 }
 
 // ------------------------------------------------------------------ a pair about to form

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "ccflutter/core/dual.hpp"
+
 namespace ccflutter::aero {
 
 enum class Interpolation { Bilinear, Monotone };  ///< Monotone: tensor-product PCHIP
@@ -31,17 +33,21 @@ struct AirfoilTable {
   std::vector<std::string> problems() const;
 };
 
-/// Slopes at one operating point [per rad].
-struct AirfoilPoint {
-  double lift_slope;
-  double moment_slope;
+/// Slopes at one operating point [per rad]; S = Dual: with their derivatives along a Dual Mach and
+/// C_mu (the interpolant's: one-sided, from the cell above, on a grid line; zero where clamped).
+template <class S>
+struct AirfoilPointT {
+  S lift_slope;
+  S moment_slope;
   bool clamped = false;  ///< the point lay outside the grid and was clamped to it
 };
+using AirfoilPoint = AirfoilPointT<double>;
 
 /// Interpolated slopes; outside the grid throws ccflutter::Error unless the table clamps.
 /// A one-alpha table answers only at its alpha (within 1e-9 deg, never clamped); several alphas
 /// are interpolated linearly. Only the shapes are checked here: run problems() once on loading.
 AirfoilPoint lookup(const AirfoilTable& table, double mach, double cmu, double alpha_deg);
+AirfoilPointT<Dual> lookup(const AirfoilTable& table, Dual mach, Dual cmu, double alpha_deg);
 
 /// A wing's airfoil: a shared table, or constant slopes.
 struct Airfoil {
@@ -50,6 +56,7 @@ struct Airfoil {
   double moment_slope = 0.0;                         ///< constant airfoil [per rad]
 
   AirfoilPoint at(double mach, double cmu, double alpha_deg) const;
+  AirfoilPointT<Dual> at(Dual mach, Dual cmu, double alpha_deg) const;
 };
 
 /// x_ac [chords aft of the LE] of a point: 1/4 - moment_slope/lift_slope; NaN where lift_slope = 0.

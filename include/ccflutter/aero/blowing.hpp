@@ -3,6 +3,7 @@
 // F = M_j^2 = (2/(g-1)) [PR^((g-1)/g) - 1] unchoked (PR < PR* = 1.8929), and the choked
 // continuation F = PR (2/(g+1))^((g+1)/(2(g-1))) sqrt((2/(g-1)) [1 - PR^(-(g-1)/g)]).
 
+#include "ccflutter/core/dual.hpp"
 #include <vector>
 
 namespace ccflutter::aero {
@@ -38,5 +39,7 @@ double spanwise_factor(const Blowing& blowing, int element, int elements);
 
 /// C_mu at normal Mach `mach` (based on q_n) for an element.
 double blowing_cmu(const Blowing& blowing, double mach, int element, int elements);
+/// The same with the derivative of a Dual Mach number carried along.
+Dual blowing_cmu(const Blowing& blowing, Dual mach, int element, int elements);
 
 }  // namespace ccflutter::aero

@@ -12,6 +12,8 @@
 
 #include <Eigen/Dense>
 
+#include "ccflutter/core/dual.hpp"
+
 namespace ccflutter::aero {
 
 enum class AeroModel { Leishman, Wagner, QuasiSteady };
@@ -30,30 +32,38 @@ constexpr double kLeishmanMinMach = 0.05;
 /// Mach numbers at or above this are rejected (strip theory, subsonic only).
 constexpr double kMaxMach = 0.95;
 
-/// Steady section data at the operating point [per rad].
-struct SectionAirfoil {
-  double lift_slope = 2.0 * 3.14159265358979323846;  ///< dCl/dalpha
-  double moment_slope = 0.0;                         ///< dCm_c/4/dalpha = lift_slope (1/4 - x_ac)
+/// Steady section data at the operating point [per rad]. S = Dual carries d/dt of each number
+/// (the airspeed derivative of the rational form, core/dual.hpp).
+template <class S>
+struct SectionAirfoilT {
+  S lift_slope = 2.0 * 3.14159265358979323846;  ///< dCl/dalpha
+  S moment_slope = 0.0;                         ///< dCm_c/4/dalpha = lift_slope (1/4 - x_ac)
   /// Slope in Leishman's circulatory pitch-rate couple C_M^C = -(slope/16) ... (Eq. 3b);
   /// the unblown slope by default (MODEL §3, aero.pitch_rate_moment).
-  double pitch_rate_lift_slope = 2.0 * 3.14159265358979323846;
+  S pitch_rate_lift_slope = 2.0 * 3.14159265358979323846;
 };
+using SectionAirfoil = SectionAirfoilT<double>;
 
 /// Flow normal to the elastic axis at a section.
-struct SectionFlow {
-  double velocity;  ///< V_n [ft/s or m/s], > 0
-  double mach;      ///< M_n
-  double chord;     ///< chord normal to the EA [ft or m]
-  double density;   ///< [slug/ft^3 or kg/m^3]
+template <class S>
+struct SectionFlowT {
+  S velocity;    ///< V_n [ft/s or m/s], > 0
+  S mach;        ///< M_n
+  double chord;  ///< chord normal to the EA [ft or m]
+  S density;     ///< [slug/ft^3 or kg/m^3]
 };
+using SectionFlow = SectionFlowT<double>;
 
 /// A linear state-space section model (see the file comment for the meaning of rows).
-struct SectionStateSpace {
-  Eigen::MatrixXd A;  ///< n x n [1/s]
-  Eigen::MatrixXd B;  ///< n x 2
-  Eigen::MatrixXd C;  ///< 3 x n, rows c_hat, C_L^I, C_M^nc
-  Eigen::MatrixXd D;  ///< 3 x 2
+template <class S>
+struct SectionStateSpaceT {
+  using Matrix = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
+  Matrix A;  ///< n x n [1/s]
+  Matrix B;  ///< n x 2
+  Matrix C;  ///< 3 x n, rows c_hat, C_L^I, C_M^nc
+  Matrix D;  ///< 3 x 2
 };
+using SectionStateSpace = SectionStateSpaceT<double>;
 
 /// The section model of `model` (Leishman 8 states, Wagner 2 states, quasi-steady 0 states).
 /// Throws ccflutter::Error for Leishman below kLeishmanMinMach or at/above kMaxMach, and for
@@ -61,5 +71,9 @@ struct SectionStateSpace {
 SectionStateSpace section_state_space(AeroModel model, const SectionAirfoil& airfoil,
                                       const SectionFlow& flow,
                                       const IndicialCoefficients& coefficients = {});
+/// The same with derivatives carried along (the checks look at the values).
+SectionStateSpaceT<Dual> section_state_space(AeroModel model, const SectionAirfoilT<Dual>& airfoil,
+                                             const SectionFlowT<Dual>& flow,
+                                             const IndicialCoefficients& coefficients = {});
 
 }  // namespace ccflutter::aero

@@ -27,25 +27,34 @@ struct StripGeometry {
   double sweep;         ///< sweep angle [rad], positive aft
 };
 
-struct StripAero {
-  Eigen::MatrixXd A;               ///< n x n [1/s]
-  Eigen::MatrixXd Br;              ///< n x 3, state input from r
-  Eigen::MatrixXd Bv;              ///< n x 3, state input from r_dot
-  Eigen::MatrixXd C;               ///< 2 x n, loads from the states
-  Eigen::Matrix<double, 2, 3> Dr;  ///< loads from r
-  Eigen::Matrix<double, 2, 3> Dv;  ///< loads from r_dot
-  Eigen::Matrix<double, 2, 3> Da;  ///< loads from r_ddot (apparent mass; zero for Leishman)
+template <class S>
+struct StripAeroT {
+  using Matrix = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
+  Matrix A;                   ///< n x n [1/s]
+  Matrix Br;                  ///< n x 3, state input from r
+  Matrix Bv;                  ///< n x 3, state input from r_dot
+  Matrix C;                   ///< 2 x n, loads from the states
+  Eigen::Matrix<S, 2, 3> Dr;  ///< loads from r
+  Eigen::Matrix<S, 2, 3> Dv;  ///< loads from r_dot
+  Eigen::Matrix<S, 2, 3> Da;  ///< loads from r_ddot (apparent mass; zero for Leishman)
 };
+using StripAero = StripAeroT<double>;
 
 /// Strip loads per unit length [lbf/ft, lbf ft/ft or N/m, N m/m]; flow.chord must equal
 /// geometry.chord. Throws ccflutter::Error as section_state_space() and for |sweep| >= 90 deg.
 StripAero strip_aero(AeroModel model, const SectionAirfoil& airfoil, const SectionFlow& flow,
                      const StripGeometry& geometry, const IndicialCoefficients& coefficients = {});
+/// The same with the derivatives of a Dual flow and airfoil carried along.
+StripAeroT<Dual> strip_aero(AeroModel model, const SectionAirfoilT<Dual>& airfoil,
+                            const SectionFlowT<Dual>& flow, const StripGeometry& geometry,
+                            const IndicialCoefficients& coefficients = {});
 
 /// Kinematic input matrices of Eq. 11: u = [alpha, q] = K0 r + K1 r_dot (2 x 3 each).
-struct StripKinematics {
-  Eigen::Matrix<double, 2, 3> K0, K1;
+template <class S>
+struct StripKinematicsT {
+  Eigen::Matrix<S, 2, 3> K0, K1;
 };
+using StripKinematics = StripKinematicsT<double>;
 StripKinematics strip_kinematics(const SectionFlow& flow, const StripGeometry& geometry);
 
 }  // namespace ccflutter::aero

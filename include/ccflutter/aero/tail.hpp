@@ -5,6 +5,8 @@
 
 #include <Eigen/Dense>
 
+#include "ccflutter/core/dual.hpp"
+
 namespace ccflutter::aero {
 
 struct TailProperties {
@@ -15,11 +17,15 @@ struct TailProperties {
 
 /// Generalised loads of the half tail on [w0, theta0]:
 /// Q = stiffness [w0, theta0] + damping [w0_dot, theta0_dot].
-struct TailLoads {
-  Eigen::Matrix2d stiffness;
-  Eigen::Matrix2d damping;
+template <class S>
+struct TailLoadsT {
+  Eigen::Matrix<S, 2, 2> stiffness;
+  Eigen::Matrix<S, 2, 2> damping;
 };
+using TailLoads = TailLoadsT<double>;
 
 TailLoads tail_loads(const TailProperties& tail, double velocity, double density);
+/// The same with the derivatives of a Dual airspeed and density carried along.
+TailLoadsT<Dual> tail_loads(const TailProperties& tail, Dual velocity, Dual density);
 
 }  // namespace ccflutter::aero

@@ -35,20 +35,31 @@ struct AirspeedNotes {
   bool full_fallback = false;    ///< reduced solver asked for, strips do not share poles
 };
 
-/// Modal matrices of Eq. 16-17 at one airspeed (aero states stacked strip by strip).
-struct ModalSystem {
-  Eigen::MatrixXd M, C, K;    ///< n x n: M = I + apparent mass; C = -Ca (+ modal damping); K = K_s - Ka
-  Eigen::MatrixXd F;          ///< n x s: modal forces from the aero states
-  Eigen::MatrixXd A;          ///< s x s: aero state matrix
-  Eigen::MatrixXd G1, G2;     ///< s x n: state inputs from z and z'
+/// Modal matrices of Eq. 16-17 at one airspeed (aero states stacked strip by strip). S = Dual:
+/// each number with its derivative along the flight parameter (modal_system_derivative).
+template <class S>
+struct ModalSystemT {
+  using Matrix = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
+  Matrix M, C, K;    ///< n x n: M = I + apparent mass; C = -Ca (+ modal damping); K = K_s - Ka
+  Matrix F;          ///< n x s: modal forces from the aero states
+  Matrix A;          ///< s x s: aero state matrix
+  Matrix G1, G2;     ///< s x n: state inputs from z and z'
   /// The aggregated layout of the reduced solver: the states in blocks of n, one per pole, with
   /// F = [I ... I] and A = diag(lambda_j I_n); these are the lambda_j (empty: states stacked strip
   /// by strip). A system built without its state blocks (modal_system(.., false)) has F and A
   /// empty: only G1, G2 and these poles, all the rational form needs.
-  std::vector<double> block_poles;
+  std::vector<S> block_poles;
   AirspeedNotes notes;
   int modes() const { return static_cast<int>(M.rows()); }
   int states() const { return static_cast<int>(A.rows()); }
+};
+using ModalSystem = ModalSystemT<double>;
+
+/// How the flight condition moves along a continuation parameter t: dV/dt and the derivative of
+/// the density factor (airspeed family: {1, 0}; density family s, factor s^2: {0, 2 s}).
+struct FlightRate {
+  double velocity = 1.0;
+  double density_factor = 0.0;
 };
 
 class AeroelasticModel {
@@ -59,6 +70,12 @@ class AeroelasticModel {
   /// continue the roots from the in-vacuo modes). Throws Error where the aerodynamics is invalid.
   /// `state_blocks` false: an aggregated system leaves F and A empty (see ModalSystem::block_poles).
   ModalSystem modal_system(double velocity, double density_factor = 1.0, bool state_blocks = true) const;
+
+  /// The same system with every number carrying its exact derivative d/dt along `rate` (forward
+  /// mode through the airfoil lookups, blowing, section model, strips and tail): values() of it
+  /// equal modal_system() to rounding, derivatives() are dM/dt, ..., and the poles' d lambda/dt.
+  ModalSystemT<Dual> modal_system_derivative(double velocity, double density_factor, FlightRate rate,
+                                             bool state_blocks = false) const;
 
   /// The first-order state matrix of Eq. 18, state [z, z', x].
   static Eigen::MatrixXd state_matrix(const ModalSystem& s);
@@ -72,11 +89,18 @@ class AeroelasticModel {
   Eigen::VectorXd natural_frequencies() const;
 
  private:
-  static bool shares_poles(const std::vector<aero::StripAero>& strips);
-  static void add_direct_terms(const ModalStrip& st, const aero::StripAero& a, ModalSystem& s);
-  void stack_states(const std::vector<aero::StripAero>& strips, ModalSystem& s) const;
-  void aggregate_states(const std::vector<aero::StripAero>& strips, ModalSystem& s) const;
-  void assemble_uniform(const aero::StripAero& a, ModalSystem& s, bool state_blocks) const;
+  template <class S>
+  ModalSystemT<S> build(S velocity, S density_factor, bool state_blocks) const;
+  template <class S>
+  static bool shares_poles(const std::vector<aero::StripAeroT<S>>& strips);
+  template <class S>
+  static void add_direct_terms(const ModalStrip& st, const aero::StripAeroT<S>& a, ModalSystemT<S>& s);
+  template <class S>
+  void stack_states(const std::vector<aero::StripAeroT<S>>& strips, ModalSystemT<S>& s) const;
+  template <class S>
+  void aggregate_states(const std::vector<aero::StripAeroT<S>>& strips, ModalSystemT<S>& s) const;
+  template <class S>
+  void assemble_uniform(const aero::StripAeroT<S>& a, ModalSystemT<S>& s, bool state_blocks) const;
   /// The aerodynamics is the same on every strip (no spanwise variation of blowing).
   bool uniform_span() const;
 

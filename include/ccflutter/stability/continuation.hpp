@@ -29,6 +29,11 @@ class RootFamily {
   virtual ~RootFamily() = default;
   /// The form whose roots are tracked; throws Error where the aerodynamics is invalid.
   virtual RationalForm form(double t) const = 0;
+  /// The same form with its derivative dT/dt (RationalForm::derivative), from which the
+  /// continuation takes every slope dp/dt. The default is a central difference of the matrices
+  /// of form(t -+ 1e-5 max(|t|, 1)) (synthetic families in tests); the model's families override
+  /// it with the exact derivative.
+  virtual RationalForm form_with_derivative(double t) const;
   /// Every root at t, vectors in the coordinates of form(t) (the eigen path).
   virtual RootSet roots(double t, const RationalForm& form) const = 0;
 };
@@ -54,7 +59,6 @@ struct ContinuationOptions {
                               ///< to the nearest other root (no branch jumps)
   double max_step = 0.125;    ///< [t] largest step
   double min_step = 1e-6;     ///< [t] below this the eigen path takes the step
-  double derivative_step = 1e-7;  ///< [t] forward difference for dT/dt (backward at t_end)
   int max_knots = 20000;      ///< a continuation that needs more fails the case
   bool eigen_every_step = false;  ///< every step by the eigen path (the full solver)
   bool parity = false;        ///< record zero_crossing_sign at the knots (airspeed)
@@ -93,27 +97,24 @@ class Continuation {
                                    double tolerance, double* center) const;
 
   /// Solve the form at t for each tracked root from the prediction `predicted` (kinds, roots,
-  /// vectors); derivatives from `shifted` when given. Null when a root is not found.
+  /// vectors); slopes dp/dt from the form's derivative when `slopes` (the form must carry it).
+  /// Null when a root is not found.
   std::optional<TrackState> correct(const TrackState& predicted, const RationalForm& form,
-                                    const RationalForm* shifted, int mode) const;
+                                    bool slopes, int mode) const;
 
   /// Every root of the family's form at t matched to `predicted` by ModeTracker, then polished
-  /// (the eigen path), with derivatives from `shifted`.
+  /// (the eigen path), with slopes from the form's derivative when it carries one.
   TrackState eigen_step(const TrackState& from, const TrackState* before, double t,
-                        const RationalForm& form, const RationalForm& shifted) const;
+                        const RationalForm& form) const;
 
   /// The prediction at t from knot a (and knot b, when the same kinds: Hermite).
   TrackState predict(const TrackState& a, const TrackState* b, double t) const;
 
-  /// The rational form at t + the derivative step (or - at t_end).
-  double derivative_delta(double t) const;
   const ContinuationCounts& counts() const { return counts_; }
   const ContinuationOptions& options() const { return options_; }
   const RootFamily& family() const { return family_; }
 
  private:
-  void add_slopes(TrackState& s, const RationalForm& form, const RationalForm& shifted,
-                  double delta, int mode) const;
   bool acceptable(const TrackState& from, const TrackState& predicted, const TrackState& got,
                   const RationalForm& form, double* ratio) const;
 

@@ -23,6 +23,8 @@ class AirspeedFamily : public RootFamily {
  public:
   explicit AirspeedFamily(const AeroelasticModel& model);
   RationalForm form(double velocity) const override;
+  /// form(velocity) with its exact airspeed derivative dT/dV (RationalForm::derivative).
+  RationalForm form_with_derivative(double velocity) const override;
   RootSet roots(double velocity, const RationalForm& form) const override;
 
  private:
@@ -35,6 +37,8 @@ class DensityFamily : public RootFamily {
  public:
   DensityFamily(const AeroelasticModel& model, double velocity);
   RationalForm form(double s) const override;
+  /// form(s) with its exact derivative dT/ds.
+  RationalForm form_with_derivative(double s) const override;
   RootSet roots(double s, const RationalForm& form) const override;
 
  private:
@@ -77,6 +81,8 @@ class RootLocus {
   RootSet roots(double v) const;
   /// The rational form at v.
   RationalForm form(double v) const { return family_.form(v); }
+  /// The rational form at v with its exact airspeed derivative dT/dV (docs/CONTINUATION.md).
+  RationalForm form_with_derivative(double v) const { return family_.form_with_derivative(v); }
   /// The real positive roots of the state matrix at the first airspeed, with vectors (from one
   /// eigen solve there: the untracked unstable roots at the sweep start are among them; the
   /// vectors are computed only when there is one).

@@ -60,6 +60,15 @@ RootSet solve_roots(const ModalSystem& system, double velocity,
 std::vector<Complex> state_eigenvalues(const ModalSystem& system, double velocity,
                                        const std::optional<NeutralSubspace>& neutral);
 
+/// d/dt of the matrices of a rational form along its family's parameter t (airspeed, or the
+/// density parameter of the start): exact, from the forward-mode (Dual) construction of the form.
+struct FormDerivative {
+  Eigen::MatrixXd M, C, K;          ///< dM/dt, dC/dt, dK/dt
+  std::vector<double> poles;        ///< d lambda_j / dt
+  std::vector<Eigen::MatrixXd> Q;   ///< dQ_j / dt
+  bool finite() const;
+};
+
 /// The modal system as an n x n rational matrix function (see the file comment).
 struct RationalForm {
   Eigen::MatrixXd M, C, K;
@@ -70,6 +79,8 @@ struct RationalForm {
   bool deflated = false;
   double velocity = 0.0;            ///< V of a deflated form [ft/s or m/s]
   Eigen::VectorXd plunge, pitch;    ///< U, P of a deflated form
+  /// The matrices' derivatives along the family parameter, when built with them.
+  std::optional<FormDerivative> derivative;
 
   int modes() const { return static_cast<int>(M.rows()); }
   bool finite() const;
@@ -82,6 +93,10 @@ struct RationalForm {
   /// T(p), dT/dp and d2T/dp2.
   template <class Matrix>
   void evaluate(Complex p, Matrix& T, Matrix& dT, Matrix& d2T) const;
+  /// T_t(p) = dT/dt at fixed p (the form must carry its derivative; throws std::logic_error
+  /// otherwise): p^2 M' + p C' + K' - sum_j [Q_j' / (p - lambda_j) + Q_j lambda_j' / (p - lambda_j)^2].
+  template <class Matrix>
+  void evaluate_derivative(Complex p, Matrix& Tt) const;
   /// Modal vector z = Z(p) z~ of a root of a deflated form (z~ itself otherwise), unit norm.
   Eigen::VectorXcd modal_vector(Complex p, const Eigen::VectorXcd& form_vector) const;
   /// Inverse of modal_vector: the form vector of a modal vector (p != 0), unit norm.
@@ -92,6 +107,13 @@ struct RationalForm {
 /// Throws NumericalError when the aero state matrix is not diagonal or a matrix is not finite.
 RationalForm rational_form(const ModalSystem& system, const std::optional<NeutralSubspace>& neutral,
                            double velocity);
+
+/// The same form with its exact derivative along t: `derivative` is the modal system built on
+/// Dual numbers (AeroelasticModel::modal_system_derivative), `velocity_rate` = dV/dt (1 for the
+/// airspeed, 0 for the density; the deflated columns hold V).
+RationalForm rational_form(const ModalSystem& system, const ModalSystemT<Dual>& derivative,
+                           const std::optional<NeutralSubspace>& neutral, double velocity,
+                           double velocity_rate);
 
 /// ||T(p) z|| / (||T(p)||_F ||z||): the relative residual of a root, the one number reported
 /// as a root's residual.
@@ -123,9 +145,13 @@ NewtonRoot newton_root(const RationalForm& form, Complex p0, const Eigen::Vector
                        const NewtonOptions& options = {});
 
 /// d p / d t of a simple root of T(p; t): -y^H T_t z, with T_t z from the form at t + delta
-/// (`shifted`): (T(p; t + delta) z - T(p; t) z) / delta.
+/// (`shifted`): (T(p; t + delta) z - T(p; t) z) / delta (forms without a derivative).
 Complex root_derivative(const RationalForm& form, const RationalForm& shifted, double delta,
                         const NewtonRoot& root);
+
+/// d p / d t = -y^H T_t(p) z of a simple root with the form's exact derivative (the form must
+/// carry it: rational_form(system, derivative, ...)).
+Complex root_derivative(const RationalForm& form, const NewtonRoot& root);
 
 /// The two roots of a real double root about to form (a complex pair meeting the real axis, or
 /// two real roots meeting): by Newton for the stationary point m of the bordered scalar g(p) of
