@@ -62,6 +62,23 @@ auto as(const Eigen::MatrixXd& m) {
   return m.template cast<S>();
 }
 
+/// G P for the double strip integrals G: one product; for Dual coefficients P, two double
+/// products (values and derivatives: G is constant) instead of a product of Dual matrices.
+Eigen::MatrixXd integrate(const Eigen::MatrixXd& G, const Eigen::MatrixXd& P) { return G * P; }
+
+Eigen::Matrix<Dual, Eigen::Dynamic, Eigen::Dynamic> integrate(
+    const Eigen::MatrixXd& G, const Eigen::Matrix<Dual, Eigen::Dynamic, Eigen::Dynamic>& P) {
+  const Eigen::Index m = P.cols();
+  Eigen::MatrixXd both(P.rows(), 2 * m);
+  both.leftCols(m) = values(P);
+  both.rightCols(m) = derivatives(P);
+  const Eigen::MatrixXd r = G * both;  // one product for values and derivatives
+  Eigen::Matrix<Dual, Eigen::Dynamic, Eigen::Dynamic> out(r.rows(), m);
+  for (Eigen::Index j = 0; j < m; ++j)
+    for (Eigen::Index i = 0; i < r.rows(); ++i) out(i, j) = Dual(r(i, j), r(i, m + j));
+  return out;
+}
+
 }  // namespace
 
 template <class S>
@@ -178,7 +195,7 @@ void AeroelasticModel::assemble_uniform(const aero::StripAeroT<S>& a, ModalSyste
     put(3 + j, force * a.Br.row(j));
     put(3 + poles + j, force * a.Bv.row(j));
   }
-  const Matrix integrals = as<S>(gamma_) * P;  // n^2 x (3 + 2 poles)
+  const Matrix integrals = integrate(gamma_, P);  // n^2 x (3 + 2 poles)
   const auto matrix = [&](int column) { return Eigen::Map<const Matrix>(integrals.col(column).data(), n, n); };
   s.K -= matrix(0);
   s.C -= matrix(1);

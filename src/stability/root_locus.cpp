@@ -31,8 +31,7 @@ RationalForm AirspeedFamily::form(double velocity) const {
 }
 
 RationalForm AirspeedFamily::form_with_derivative(double velocity) const {
-  return rational_form(model_.modal_system(velocity, 1.0, false),
-                       model_.modal_system_derivative(velocity, 1.0, {1.0, 0.0}, false), neutral_,
+  return rational_form(model_.modal_system_derivative(velocity, 1.0, {1.0, 0.0}, false), neutral_,
                        velocity, 1.0);
 }
 
@@ -48,8 +47,7 @@ RationalForm DensityFamily::form(double s) const {
 }
 
 RationalForm DensityFamily::form_with_derivative(double s) const {
-  return rational_form(model_.modal_system(velocity_, s * s, false),
-                       model_.modal_system_derivative(velocity_, s * s, {0.0, 2.0 * s}, false),
+  return rational_form(model_.modal_system_derivative(velocity_, s * s, {0.0, 2.0 * s}, false),
                        neutral_, velocity_, 0.0);
 }
 

@@ -322,13 +322,10 @@ RationalForm rational_form(const ModalSystem& s, const std::optional<NeutralSubs
   return f;
 }
 
-RationalForm rational_form(const ModalSystem& s, const ModalSystemT<Dual>& derivative,
-                           const std::optional<NeutralSubspace>& neutral, double velocity,
-                           double velocity_rate) {
-  RationalForm f = rational_form(s, neutral, velocity);
-  const FormParts<Dual> d = form_parts(derivative, neutral, Dual(velocity, velocity_rate));
-  if (d.poles.size() != f.poles.size())
-    throw std::logic_error("rational_form: the derivative system has other poles");
+namespace {
+
+/// The derivative parts of a form built on Dual numbers.
+FormDerivative derivative_of(const FormParts<Dual>& d, double velocity) {
   FormDerivative t;
   t.M = derivatives(d.M);
   t.C = derivatives(d.C);
@@ -337,11 +334,46 @@ RationalForm rational_form(const ModalSystem& s, const ModalSystemT<Dual>& deriv
     t.poles.push_back(d.poles[j].d);
     t.Q.emplace_back(derivatives(d.Q[j]));
   }
-  f.derivative = std::move(t);
-  if (!f.derivative->finite())
+  if (!t.finite())
     throw NumericalError(fmt::format(
         "the airspeed derivative of the aeroelastic matrices at V = {} has non-finite entries",
         velocity));
+  return t;
+}
+
+}  // namespace
+
+RationalForm rational_form(const ModalSystem& s, const ModalSystemT<Dual>& derivative,
+                           const std::optional<NeutralSubspace>& neutral, double velocity,
+                           double velocity_rate) {
+  RationalForm f = rational_form(s, neutral, velocity);
+  const FormParts<Dual> d = form_parts(derivative, neutral, Dual(velocity, velocity_rate));
+  if (d.poles.size() != f.poles.size())
+    throw std::logic_error("rational_form: the derivative system has other poles");
+  f.derivative = derivative_of(d, velocity);
+  return f;
+}
+
+RationalForm rational_form(const ModalSystemT<Dual>& system, const std::optional<NeutralSubspace>& neutral,
+                           double velocity, double velocity_rate) {
+  const FormParts<Dual> d = form_parts(system, neutral, Dual(velocity, velocity_rate));
+  RationalForm f;
+  f.M = values(d.M);
+  f.C = values(d.C);
+  f.K = values(d.K);
+  for (std::size_t j = 0; j < d.poles.size(); ++j) {
+    f.poles.push_back(d.poles[j].v);
+    f.Q.emplace_back(values(d.Q[j]));
+  }
+  f.notes = system.notes;
+  if (neutral) {
+    f.deflated = true;
+    f.velocity = velocity;
+    f.plunge = neutral->plunge;
+    f.pitch = neutral->pitch;
+  }
+  check_form_finite(f, velocity);
+  f.derivative = derivative_of(d, velocity);
   return f;
 }
 
@@ -545,7 +577,7 @@ class StackedForm {
 template <class Mat, class Vec>
 class SmallLU {
  public:
-  explicit SmallLU(const Mat& a) : lu_(a), perm_(a.rows()) {
+  explicit SmallLU(const Mat& a) : lu_(a), perm_(a.rows()), inverse_diagonal_(a.rows()) {
     const Eigen::Index n = a.rows();
     for (Eigen::Index i = 0; i < n; ++i) perm_(i) = static_cast<int>(i);
     for (Eigen::Index k = 0; k < n; ++k) {
@@ -557,7 +589,9 @@ class SmallLU {
         lu_.row(k).swap(lu_.row(pivot));
         std::swap(perm_(k), perm_(pivot));
       }
-      const Complex pivot_inverse = 1.0 / lu_(k, k);  // inf/NaN on a zero pivot: the solves say so
+      // 1/a as conj(a)/|a|^2 (no library complex division); inf/NaN on a zero pivot: the solves say so.
+      const Complex pivot_inverse = std::conj(lu_(k, k)) / std::norm(lu_(k, k));
+      inverse_diagonal_(k) = pivot_inverse;
       for (Eigen::Index i = k + 1; i < n; ++i) {
         const Complex l = lu_(i, k) * pivot_inverse;
         lu_(i, k) = l;
@@ -578,7 +612,7 @@ class SmallLU {
     for (Eigen::Index i = n - 1; i >= 0; --i) {
       Complex v = x(i);
       for (Eigen::Index j = i + 1; j < n; ++j) v -= lu_(i, j) * x(j);
-      x(i) = v / lu_(i, i);
+      x(i) = v * inverse_diagonal_(i);
     }
     return x;
   }
@@ -590,7 +624,7 @@ class SmallLU {
     for (Eigen::Index i = 0; i < n; ++i) {  // U^H w = b
       Complex v = b(i);
       for (Eigen::Index j = 0; j < i; ++j) v -= std::conj(lu_(j, i)) * w(j);
-      w(i) = v / std::conj(lu_(i, i));
+      w(i) = v * std::conj(inverse_diagonal_(i));
     }
     for (Eigen::Index i = n - 1; i >= 0; --i) {  // L^H v = w (unit diagonal)
       Complex v = w(i);
@@ -605,6 +639,7 @@ class SmallLU {
  private:
   Mat lu_;
   Eigen::Matrix<int, Eigen::Dynamic, 1, 0, Mat::MaxRowsAtCompileTime, 1> perm_;
+  Vec inverse_diagonal_;  ///< 1 / U(i, i)
 };
 
 /// Newton with matrices of at most MaxN modes on the stack (no heap traffic in the hot path).

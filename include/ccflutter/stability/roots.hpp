@@ -114,6 +114,11 @@ RationalForm rational_form(const ModalSystem& system, const std::optional<Neutra
 RationalForm rational_form(const ModalSystem& system, const ModalSystemT<Dual>& derivative,
                            const std::optional<NeutralSubspace>& neutral, double velocity,
                            double velocity_rate);
+/// The same from the Dual system alone: the form's values are its value parts (the same
+/// operations as rational_form(system, ...) on the value parts; equal to rounding: small
+/// products may sum in another order) and one build instead of two (the continuation's path).
+RationalForm rational_form(const ModalSystemT<Dual>& system, const std::optional<NeutralSubspace>& neutral,
+                           double velocity, double velocity_rate);
 
 /// ||T(p) z|| / (||T(p)||_F ||z||): the relative residual of a root, the one number reported
 /// as a root's residual.
