@@ -270,6 +270,7 @@ constexpr const char* kTangency = "tangency";           // the event touches, no
 constexpr const char* kGridLine = "table_grid_line";    // on an edge of the airfoil data
 constexpr const char* kNotLocated = "not_located";      // the event could not be refined
 constexpr const char* kFailed = "failed";               // the system could not be evaluated
+constexpr const char* kIllConditioned = "ill_conditioned";  // rounding leaves < 5 digits
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 /// Relative airspeed steps: T_V at fixed p (assembly, exact to rounding), and the stencil of
@@ -283,6 +284,10 @@ constexpr double kTangencySlope = 1e-8;
 constexpr double kMinimumStep = 1e-4;
 /// Relative airspeed step of the location derivative of a minimum (fourth order).
 constexpr double kLocationStep = 1e-3;
+/// A location derivative is printed only when two independent evaluations of it (other airspeed
+/// stencil, other T_V step: independent rounding) agree to this, relative (or to 1e-9 of
+/// |V* / theta|, a normalised 1e-9, for a derivative that is nearly 0).
+constexpr double kLocationAgreement = 1e-5;
 
 /// Newton in V has converged: the step is at rounding level, or below 1e-8 v and no longer
 /// shrinking (the noise floor of the derivatives; the event is then known to 1e-8 relative, which
@@ -391,13 +396,15 @@ class Engine {
     return damping_derivative(r.p, eigenvalue_derivative(r, dT(s, v, r.p)));
   }
 
-  Local local(Cplx guess, const VectorXcd& z, double v) const {
+  /// The root near `guess` at v with zeta_V from T_V, a central difference over v +- d at fixed p
+  /// (d = `step` v, or less inside the smooth piece).
+  Local local(Cplx guess, const VectorXcd& z, double v, double step = kTransferStep) const {
     Local L;
     L.v = v;
     L.root = root_at(v, guess, z);
     if (!L.root.converged) return L;
     L.zeta = damping_ratio(L.root.p);
-    const double d = smooth_half_width(def_, v, kTransferStep * v);
+    const double d = smooth_half_width(def_, v, step * v);
     L.on_edge = d == 0.0;
     if (L.on_edge) return L;
     const MatrixXcd TV = (form_at(base_form(v + d), L.root.p) - form_at(base_form(v - d), L.root.p)) / (2 * d);
@@ -527,6 +534,7 @@ class Engine {
     bool boundary = false;
     std::vector<double> value, location;  ///< per stencil
     std::vector<std::string> statuses;    ///< per stencil
+    std::vector<std::string> location_statuses;  ///< per stencil (empty: as statuses)
   };
   static Minimum with_status(const char* status) {
     Minimum m;
@@ -620,6 +628,23 @@ class Engine {
       }
     }
     if (!(zeta_vv > 0)) return with_status(kNotLocated);
+    // The check of the location derivative: the same formula on the stencil scaled by 3/4 with
+    // half the T_V step, whose rounding errors are independent of the first's (SENSITIVITIES.md,
+    // "Ill-conditioned locations").
+    constexpr double kCheckScale = 0.75;
+    std::vector<double> check_offsets, check_weights;
+    std::vector<RootPoint> check_roots;
+    double check_vv = 0.0;
+    for (std::size_t k = 0; k < offsets.size(); ++k) {
+      check_offsets.push_back(kCheckScale * offsets[k]);
+      check_weights.push_back(weights[k] / kCheckScale);
+      const Local at = local(L.root.p + L.dpdv * check_offsets[k], L.root.z, v + check_offsets[k],
+                             0.5 * kTransferStep);
+      if (repeated(at.root)) return with_status(kRepeated);
+      if (!at.root.converged || at.on_edge) return with_status(kNotLocated);
+      check_vv += check_weights[k] * at.zeta_v;
+      check_roots.push_back(at.root);
+    }
     for (const auto& s : stencils_) {
       bool ok = s.error.empty() && in_piece(s, v);
       for (const double o : offsets) ok = ok && in_piece(s, v + o);
@@ -627,13 +652,21 @@ class Engine {
       if (!ok) {
         m.value.push_back(kNan);
         m.location.push_back(kNan);
+        m.location_statuses.push_back(kGridLine);
         continue;
       }
       m.value.push_back(zeta_theta(s, L.root, v));
-      double zeta_vt = 0.0;
-      for (std::size_t k = 0; k < offsets.size(); ++k)
+      double zeta_vt = 0.0, check_vt = 0.0;
+      for (std::size_t k = 0; k < offsets.size(); ++k) {
         zeta_vt += weights[k] * zeta_theta(s, roots[k], v + offsets[k]);
-      m.location.push_back(-zeta_vt / zeta_vv);
+        check_vt += check_weights[k] * zeta_theta(s, check_roots[k], v + check_offsets[k]);
+      }
+      const double location = -zeta_vt / zeta_vv, check = -check_vt / check_vv;
+      const double theta = s.parameter->value != 0 ? std::abs(s.parameter->value) : 1.0;
+      const bool agree = std::abs(location - check) <=
+                         std::max(kLocationAgreement * std::abs(location), 1e-9 * v / theta);
+      m.location.push_back(agree ? location : kNan);
+      m.location_statuses.push_back(agree ? kOk : kIllConditioned);
     }
     return m;
   }
@@ -723,7 +756,8 @@ class Engine {
         continue;
       }
       // The location of a minimum at an end of the sweep stays there.
-      const std::string status = location && m.boundary && m.statuses[i] == kOk ? kSweepEnd : m.statuses[i];
+      const std::string& own = location && !m.location_statuses.empty() ? m.location_statuses[i] : m.statuses[i];
+      const std::string status = location && m.boundary && own == kOk ? kSweepEnd : own;
       add(stencils_[i], quantity, mode, m.v, y, sign * values[i], status);
     }
   }

@@ -249,24 +249,21 @@ void report(const std::vector<Agreement>& all) {
 /// (with H = 1e-2 theta: 1.5e-8 of |y / theta|). Checked to that resolution, or to 1e-9 of
 /// |y / theta| where that is larger.
 ///
-/// Known shortfall (issue 16 acceptance not met there): the location of an interior minimum is
-/// -zeta_Vtheta / zeta_VV, two second derivatives of a damping curve that is flat at its minimum
-/// (the 1T minimum of the baseline aircraft at 73 ft/s: zeta changes by 3e-7 over +-1.5 ft/s),
-/// and both the analytic value and the finite difference of whole analyses lose digits to
-/// rounding there: they agree to 2e-3 relative (measured: docs/SENSITIVITIES.md), checked to
-/// 3e-3; below |normalised| 1e-4, to 1e-5 of |y / theta|.
+/// The location of an interior minimum, -zeta_Vtheta / zeta_VV, is a ratio of two second
+/// derivatives of a damping curve that is flat there; the engine prints it only when two
+/// independent evaluations agree to 1e-5 (else `ill_conditioned`, no number), so every location
+/// row it prints is held to the same 1e-5.
 void check_agreement(const std::vector<Agreement>& all) {
   for (const auto& a : all) {
     INFO(a.key << " -> " << a.quantity << " (" << a.mode << "): analytic " << a.analytic
                 << ", finite difference " << a.reference << " (H " << a.step << "), relative "
                 << a.relative);
     const double scale = std::abs(a.y) / (a.theta != 0 ? std::abs(a.theta) : 1.0);
-    const bool location = a.quantity == "least_damping_velocity";
     if (std::abs(a.analytic) >= 1e-4 * scale) {
-      CHECK(a.relative <= (location ? 3e-3 : 1e-5));
+      CHECK(a.relative <= 1e-5);
     } else {
       const double resolution = 1.5 * stability::kCrossingTolerance * std::abs(a.y) / a.step;
-      CHECK(std::abs(a.analytic - a.reference) <= std::max((location ? 1e-5 : 1e-9) * scale, resolution));
+      CHECK(std::abs(a.analytic - a.reference) <= std::max(1e-9 * scale, resolution));
     }
   }
 }
@@ -352,4 +349,26 @@ TEST_CASE("a parameter at a bound gets a forward stencil", "[sensitivity]") {
       CHECK(s.derivative > 0);
     }
   CHECK(onset);
+}
+
+// Which side limits the location of the flat 1T minimum (docs/SENSITIVITIES.md): the reference
+// of whole analyses against its step H (stable to ~1e-5 over a decade of H), printed next to the
+// engine's value. A diagnostic, not run by default: build/test_stability "[.location_steps]".
+TEST_CASE("location of the baseline 1T minimum: the reference against its step", "[.location_steps]") {
+  const auto tree = config_tree("baseline");
+  for (const std::string key : {"wing.EI", "fuselage.pitch_inertia", "wing.root_offset", "wing.sweep"}) {
+    const double theta = *study::find_path(tree, key)->as_number();
+    const auto rows = rows_of(analyse_at(tree, key, theta), key);
+    std::size_t i = 0;
+    while (i < rows.size() && !(rows[i].quantity == "least_damping_velocity" && rows[i].mode == "1T")) ++i;
+    REQUIRE(i < rows.size());
+    fmt::print("{}: engine {:.10g} ({}) at {:.15g}\n", key, rows[i].derivative, rows[i].status, rows[i].quantity_value);
+    for (const double rel : {1e-3, 3e-3, 1e-2, 3e-2}) {
+      const double H = rel * (theta != 0 ? std::abs(theta) : 10.0);
+      double y[4];
+      int k = 0;
+      for (const double o : {-2 * H, -H, H, 2 * H}) y[k++] = rows_of(analyse_at(tree, key, theta + o), key)[i].quantity_value;
+      fmt::print("  H {:.3g}: 4th-order difference {:.10g}\n", H, (8 * (y[2] - y[1]) - (y[3] - y[0])) / (12 * H));
+    }
+  }
 }
