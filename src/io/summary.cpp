@@ -191,9 +191,13 @@ std::string sensitivities_text(const stability::CaseResult& r, const std::string
     const std::string theta = x.parameter_units.empty()
                                   ? x.parameter
                                   : fmt::format("{} [{}]", x.parameter, x.parameter_units);
-    out += fmt::format("    {:<6} {:<28} {:>16.7g} {:<24} {:>14.6g} {:>11.4g}  {}\n", x.mode,
-                       x.quantity, x.event_velocity, theta, x.derivative + 0.0,
-                       x.normalised + 0.0, x.status);
+    // No number where there is none (NaN: undefined, the status says why).
+    const auto number = [](double y, int digits) {
+      return std::isfinite(y) ? fmt::format("{:.{}g}", y + 0.0, digits) : std::string("-");
+    };
+    out += fmt::format("    {:<6} {:<28} {:>16.7g} {:<24} {:>14} {:>11}  {}\n", x.mode, x.quantity,
+                       x.event_velocity, theta, number(x.derivative, 6), number(x.normalised, 4),
+                       x.status);
   }
   return out;
 }
