@@ -372,7 +372,8 @@ class Engine {
 
   static RationalForm form(const AeroelasticModel& m, const std::optional<NeutralSubspace>& neutral,
                            double v) {
-    return rational_form(m.modal_system(v), neutral, v);
+    // Without the state blocks (F, A): the form needs only G1, G2 and the poles (root_locus.hpp).
+    return rational_form(m.modal_system(v, 1.0, false), neutral, v);
   }
   RationalForm base_form(double v) const { return form(in_.model, neutral_, v); }
   RootPoint root_at(double v, Cplx p, const VectorXcd& z) const {
@@ -628,16 +629,15 @@ class Engine {
       }
     }
     if (!(zeta_vv > 0)) return with_status(kNotLocated);
-    // The check of the location derivative: the same formula on the stencil scaled by 3/4 with
-    // half the T_V step, whose rounding errors are independent of the first's (SENSITIVITIES.md,
-    // "Ill-conditioned locations").
-    constexpr double kCheckScale = 0.75;
-    std::vector<double> check_offsets, check_weights;
+    // The check of the location derivative: the same formula from the central difference over
+    // v +- c (c a quarter of the stencil's reach, between its points) with half the T_V step, whose
+    // rounding errors are independent of the first's (SENSITIVITIES.md, "Ill-conditioned
+    // locations"); its truncation is (c^2 / 6) zeta_VVVV / zeta_VV, c <= 1.25e-4 V*.
+    const double c = 0.25 * offsets.back();
+    const std::vector<double> check_offsets{-c, c}, check_weights{-1 / (2 * c), 1 / (2 * c)};
     std::vector<RootPoint> check_roots;
     double check_vv = 0.0;
-    for (std::size_t k = 0; k < offsets.size(); ++k) {
-      check_offsets.push_back(kCheckScale * offsets[k]);
-      check_weights.push_back(weights[k] / kCheckScale);
+    for (std::size_t k = 0; k < check_offsets.size(); ++k) {
       const Local at = local(L.root.p + L.dpdv * check_offsets[k], L.root.z, v + check_offsets[k],
                              0.5 * kTransferStep);
       if (repeated(at.root)) return with_status(kRepeated);
@@ -657,10 +657,9 @@ class Engine {
       }
       m.value.push_back(zeta_theta(s, L.root, v));
       double zeta_vt = 0.0, check_vt = 0.0;
-      for (std::size_t k = 0; k < offsets.size(); ++k) {
-        zeta_vt += weights[k] * zeta_theta(s, roots[k], v + offsets[k]);
+      for (std::size_t k = 0; k < offsets.size(); ++k) zeta_vt += weights[k] * zeta_theta(s, roots[k], v + offsets[k]);
+      for (std::size_t k = 0; k < check_offsets.size(); ++k)
         check_vt += check_weights[k] * zeta_theta(s, check_roots[k], v + check_offsets[k]);
-      }
       const double location = -zeta_vt / zeta_vv, check = -check_vt / check_vv;
       const double theta = s.parameter->value != 0 ? std::abs(s.parameter->value) : 1.0;
       const bool agree = std::abs(location - check) <=

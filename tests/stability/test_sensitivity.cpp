@@ -289,6 +289,15 @@ TEST_CASE("baseline aircraft, high blowing: every derivative equals finite diffe
       INFO(s.parameter << " -> " << s.quantity);
       CHECK(s.status == "ok");
     }
+  // A location the engine cannot give to 5 digits is marked, with no number (the flat 1T
+  // minimum, docs/SENSITIVITIES.md); only locations carry that status.
+  for (const auto& s : r.sensitivities)
+    if (s.status == "ill_conditioned") {
+      INFO(s.parameter << " -> " << s.quantity << " (" << s.mode << ")");
+      CHECK(s.quantity == "least_damping_velocity");
+      CHECK(std::isnan(s.derivative));
+      CHECK(std::isnan(s.normalised));
+    }
   // Every derivative kind is checked: crossings, least damping and where, required damping.
   for (const char* q : {"flutter_recovery", "flutter_onset", "divergence_recovery", "least_damping",
                         "least_damping_velocity", "required_structural_damping"})
