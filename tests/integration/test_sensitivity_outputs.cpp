@@ -23,7 +23,7 @@ std::string without_header(const std::string& summary) { return summary.substr(s
 
 }  // namespace
 
-TEST_CASE("a case rerun from the cache reads back its sensitivities; rows without a derivative show no number",
+TEST_CASE("a case rerun from the cache reads back its sensitivities, rows without a derivative show no number",
           "[integration][sensitivity][cache]") {
   const auto dir = temp_dir("sensitivity_cache");
   const std::string config = "configs/baseline_sensitivities.yaml";
