@@ -408,7 +408,10 @@ class Engine {
     const double d = smooth_half_width(def_, v, step * v);
     L.on_edge = d == 0.0;
     if (L.on_edge) return L;
-    const MatrixXcd TV = (form_at(base_form(v + d), L.root.p) - form_at(base_form(v - d), L.root.p)) / (2 * d);
+    // T_V at fixed p, exact (forward mode through the assembly, roots.hpp).
+    const RationalForm exact = rational_form(in_.model.modal_system_derivative(v, 1.0, {1.0, 0.0}, false), neutral_, v, 1.0);
+    MatrixXcd TV;
+    exact.evaluate_derivative(L.root.p, TV);
     L.dpdv = eigenvalue_derivative(L.root, TV);
     L.zeta_v = damping_derivative(L.root.p, L.dpdv);
     return L;
