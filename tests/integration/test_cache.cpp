@@ -264,21 +264,26 @@ TEST_CASE("a fully cached rerun writes the stored study result with its own prov
           "[study][runner][cache]") {
   const auto dir = temp_dir("cache_stored_result");
   const fs::path cache = dir / "cache";
-  const std::string study = "tests/data/studies/sweep24.yaml";
+  // Four cheap cases (the coarse baseline of the runner tests): the scenarios are about files.
+  const std::string study = (dir / "stored4.yaml").string();
+  std::ofstream(study) << "study: stored4\nbase: " << fs::absolute("configs/baseline.yaml").string()
+                       << "\nset:\n  wing.elements: 6\n  analysis.elastic_modes: 2\n"
+                       << "  flight.velocity: {start: 100, stop: 600, num: 11}\n"
+                       << "sweep:\n  product:\n    wing.sweep: [-30, 0, 15, 30]\n";
   const std::string first = (dir / "first.h5").string(), second = (dir / "second.h5").string();
   const auto rerun = [&] {
     return run_cli("run " + study + " --cache '" + cache.string() + "' -o " + second, 600);
   };
   auto r = run_cli("run " + study + " -q --cache '" + cache.string() + "' -o " + first, 600);
   REQUIRE(r.exit_code == 0);
-  const auto stored = stored_results(cache, "sweep24");
+  const auto stored = stored_results(cache, "stored4");
   REQUIRE(stored.size() == 1);
   CHECK(stored[0].filename().string().rfind("shard-0-of-1.", 0) == 0);
 
   // The stored result is used, not the entries: with every entry emptied the rerun computes
   // nothing, warns of nothing, and equals the first run; its provenance is its own.
   const auto entries = entries_of(cache);
-  REQUIRE(entries.size() == 24);
+  REQUIRE(entries.size() == 4);
   std::vector<std::string> saved;
   for (const auto& e : entries) {
     saved.push_back(slurp(e.string()));
@@ -287,7 +292,7 @@ TEST_CASE("a fully cached rerun writes the stored study result with its own prov
   r = rerun();
   INFO(r.err);
   CHECK(r.exit_code == 0);
-  CHECK(r.err.find("24 cases: 0 computed, 24 cached, 0 failed") != std::string::npos);
+  CHECK(r.err.find("4 cases: 0 computed, 4 cached, 0 failed") != std::string::npos);
   CHECK(r.err.find("warning") == std::string::npos);
   check_identical(first, second);
   {
@@ -297,8 +302,8 @@ TEST_CASE("a fully cached rerun writes the stored study result with its own prov
     CHECK(b.command_line.find("second.h5") != std::string::npos);
     CHECK(a.command_line.find("second.h5") == std::string::npos);
     CHECK(b.study_key == a.study_key);
-    REQUIRE(b.cases.size() == 24);
-    CHECK(b.cases[5].git_commit == a.cases[5].git_commit);
+    REQUIRE(b.cases.size() == 4);
+    CHECK(b.cases[3].git_commit == a.cases[3].git_commit);
   }
   for (std::size_t i = 0; i < entries.size(); ++i) write_bytes(entries[i], saved[i]);
 
@@ -306,16 +311,16 @@ TEST_CASE("a fully cached rerun writes the stored study result with its own prov
   // the output is the same, and a sound one is stored again (the next rerun warns of nothing).
   for (int damage = 0; damage < 3; ++damage) {
     INFO("damage " << damage);
-    const auto path = stored_results(cache, "sweep24").at(0);
+    const auto path = stored_results(cache, "stored4").at(0);
     std::string bytes = slurp(path.string());
     if (damage == 0)
       for (std::size_t i = bytes.size() / 2; i < bytes.size() / 2 + 64; ++i) bytes[i] ^= 0x5a;
     write_bytes(path, damage == 0 ? bytes : damage == 1 ? bytes.substr(0, bytes.size() / 3) : "");
     r = rerun();
     CHECK(r.exit_code == 0);
-    CHECK(r.err.find("warning: the stored result of study 'sweep24' is unusable") != std::string::npos);
+    CHECK(r.err.find("warning: the stored result of study 'stored4' is unusable") != std::string::npos);
     CHECK(r.err.find(path.string()) != std::string::npos);
-    CHECK(r.err.find("24 cases: 0 computed, 24 cached, 0 failed") != std::string::npos);
+    CHECK(r.err.find("4 cases: 0 computed, 4 cached, 0 failed") != std::string::npos);
     check_identical(first, second);
     r = rerun();
     CHECK(r.err.find("warning") == std::string::npos);
@@ -326,7 +331,7 @@ TEST_CASE("a fully cached rerun writes the stored study result with its own prov
   r = run_cli("run " + study + " -q --shard 0/2 --cache '" + cache.string() + "' -o " +
               (dir / "shard.h5").string(), 600);
   REQUIRE(r.exit_code == 0);
-  const auto both = stored_results(cache, "sweep24");
+  const auto both = stored_results(cache, "stored4");
   REQUIRE(both.size() == 2);  // shard-0-of-1 and shard-0-of-2: neither removes the other
   const fs::path whole = both[0].filename().string().rfind("shard-0-of-1.", 0) == 0 ? both[0] : both[1];
   const fs::path shard = whole == both[0] ? both[1] : both[0];
@@ -341,8 +346,8 @@ TEST_CASE("a fully cached rerun writes the stored study result with its own prov
   r = run_cli("run " + study + " -q --set analysis.elastic_modes=3 --cache '" + cache.string() +
               "' -o " + (dir / "other.h5").string(), 600);
   REQUIRE(r.exit_code == 0);
-  CHECK(stored_results(cache, "sweep24").size() == 2);
-  CHECK(check_cache_readable(cache) == 48);
+  CHECK(stored_results(cache, "stored4").size() == 2);
+  CHECK(check_cache_readable(cache) == 8);
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
     INFO(e.path());
     CHECK_FALSE(std::regex_match(e.path().filename().string(), kTemporary));
