@@ -22,7 +22,7 @@ deps:
 	@scripts/deps.sh
 
 configure:
-	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS) >/dev/null
+	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DCCFLUTTER_BENCH=OFF $(CMAKE_FLAGS) >/dev/null
 
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
@@ -40,8 +40,8 @@ paper: deps build
 	@$(MAKE) --no-print-directory -f scripts/paper.mk CCFLUTTER=$(CCFLUTTER) PYTHON=$(PYTHON)
 
 bench: deps
-	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DCCFLUTTER_BENCH=ON >/dev/null
-	@cmake --build $(BUILD_DIR) -j $(JOBS)
+	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DCCFLUTTER_BENCH=ON $(CMAKE_FLAGS) >/dev/null
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target ccflutter_bench
 	@$(BUILD_DIR)/ccflutter_bench --benchmark_repetitions=$(BENCH_REPETITIONS) --benchmark_report_aggregates_only=true $(BENCH_ARGS)
 
 clean:
