@@ -191,12 +191,20 @@ std::vector<Complex> state_eigenvalues(const ModalSystem& system, double velocit
 
 // ------------------------------------------------------------------ the rational form
 
-bool RationalForm::finite() const {
-  if (!M.allFinite() || !C.allFinite() || !K.allFinite()) return false;
-  for (std::size_t j = 0; j < poles.size(); ++j)
-    if (!std::isfinite(poles[j]) || !Q[j].allFinite()) return false;
+namespace {
+
+/// Every matrix and pole of a rational form (or of its derivative) is finite.
+template <class Form>
+bool matrices_finite(const Form& f) {
+  if (!f.M.allFinite() || !f.C.allFinite() || !f.K.allFinite()) return false;
+  for (std::size_t j = 0; j < f.poles.size(); ++j)
+    if (!std::isfinite(f.poles[j]) || !f.Q[j].allFinite()) return false;
   return true;
 }
+
+}  // namespace
+
+bool RationalForm::finite() const { return matrices_finite(*this); }
 
 namespace {
 
@@ -377,12 +385,7 @@ RationalForm rational_form(const ModalSystemT<Dual>& system, const std::optional
   return f;
 }
 
-bool FormDerivative::finite() const {
-  if (!M.allFinite() || !C.allFinite() || !K.allFinite()) return false;
-  for (std::size_t j = 0; j < poles.size(); ++j)
-    if (!std::isfinite(poles[j]) || !Q[j].allFinite()) return false;
-  return true;
-}
+bool FormDerivative::finite() const { return matrices_finite(*this); }
 
 namespace {
 
