@@ -757,9 +757,10 @@ class Engine {
         add(stencils_[i], quantity, mode, v, y, kNan, m.status);
         continue;
       }
-      // The location of a minimum at an end of the sweep stays there.
+      // The location of a minimum at an end of the sweep stays there, whatever the parameter
+      // does to the aerodynamic data at that airspeed (boundary_minimum's location is 0).
       const std::string& own = location && !m.location_statuses.empty() ? m.location_statuses[i] : m.statuses[i];
-      const std::string status = location && m.boundary && own == kOk ? kSweepEnd : own;
+      const std::string status = location && m.boundary ? kSweepEnd : own;
       add(stencils_[i], quantity, mode, m.v, y, sign * values[i], status);
     }
   }

@@ -6,7 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <map>
+
+#include <unistd.h>
 
 #include <fmt/format.h>
 
@@ -379,5 +383,82 @@ TEST_CASE("location of the baseline 1T minimum: the reference against its step",
       for (const double o : {-2 * H, -H, H, 2 * H}) y[k++] = rows_of(analyse_at(tree, key, theta + o), key)[i].quantity_value;
       fmt::print("  H {:.3g}: 4th-order difference {:.10g}\n", H, (8 * (y[2] - y[1]) - (y[3] - y[0])) / (12 * H));
     }
+  }
+}
+
+// ---- the statuses of rows without a number, each reached by a whole case (SENSITIVITIES.md)
+
+namespace {
+
+/// The Hodges & Pierce typical section of tests/data (VALIDATION.md V2) with overrides.
+study::Value section_tree(const std::vector<std::pair<std::string, std::string>>& overrides) {
+  study::Value tree =
+      study::load_yaml_file(std::string(CCFLUTTER_SOURCE_DIR) + "/tests/data/configs/hodges_pierce.yaml");
+  for (const auto& [key, yaml] : overrides) study::set_path(tree, key, study::parse_yaml(yaml, "test"));
+  return tree;
+}
+
+const Sensitivity* find_row(const stability::CaseResult& r, const std::string& parameter,
+                            const std::string& quantity, const std::string& mode) {
+  for (const auto& s : r.sensitivities)
+    if (s.parameter == parameter && s.quantity == quantity && s.mode == mode) return &s;
+  return nullptr;
+}
+
+}  // namespace
+
+TEST_CASE("status table_grid_line: a minimum on a Mach grid line of the airfoil table", "[sensitivity]") {
+  // A tiny table whose first Mach grid line, 0.05, is the first airspeed's Mach (50 / 1000): the
+  // plunge mode's damping rises with airspeed, so its least damping is there, and a change of the
+  // speed of sound moves the stencil's Mach to either side of the line, where the two one-sided
+  // derivatives differ. The pitch mode's least damping sits at the last airspeed, on the line
+  // Mach 0.3, likewise. Omega_h, which leaves the Mach number alone, has derivatives.
+  const std::string table = (std::filesystem::temp_directory_path() /
+                             fmt::format("ccflutter_sensitivity_grid_{}.yaml", ::getpid())).string();
+  std::ofstream(table) << "airfoil_table: tiny\nalpha: 0\nextrapolation: error\ninterpolation: bilinear\n"
+                          "mach: [0.05, 0.1, 0.2, 0.3]\ncmu: [0.0, 0.01]\n"
+                          "lift_slope: [[6.2832, 6.0], [6.3, 6.0], [6.5, 6.0], [6.9, 6.0]]\n"
+                          "moment_slope: [[0.0, 0.1], [0.0, 0.1], [0.0, 0.1], [0.0, 0.1]]\n";
+  const auto tree = section_tree({{"flight.speed_of_sound", "1000"},
+                                  {"flight.velocity", "{start: 50, stop: 300, num: 26}"},
+                                  {"aero.model", "leishman"},
+                                  {"section.airfoil", "{file: " + table + "}"}});
+  const auto r = stability::analyse_case(definition(tree, {"flight.speed_of_sound", "section.omega_h"}));
+  std::filesystem::remove(table);
+  REQUIRE(r.status == stability::CaseStatus::Ok);
+  for (const char* mode : {"1B", "1T"}) {
+    INFO(mode);
+    const auto* on_line = find_row(r, "flight.speed_of_sound", "least_damping", mode);
+    REQUIRE(on_line);
+    CHECK(on_line->status == "table_grid_line");
+    CHECK(std::isnan(on_line->derivative));
+    CHECK(std::isnan(on_line->normalised));
+    // Its location stays at the end of the sweep whatever the data there: 0, not a grid-line NaN.
+    const auto* where = find_row(r, "flight.speed_of_sound", "least_damping_velocity", mode);
+    REQUIRE(where);
+    CHECK(where->status == "sweep_end");
+    CHECK(where->derivative == 0.0);
+    const auto* off_line = find_row(r, "section.omega_h", "least_damping", mode);
+    REQUIRE(off_line);
+    CHECK(off_line->status == "ok");
+    CHECK(std::isfinite(off_line->derivative));
+  }
+}
+
+TEST_CASE("status failed: the modes of the perturbed structure cannot be formed", "[sensitivity]") {
+  // omega_h = omega_theta with the CG on the elastic axis: the section's two structural modes
+  // have one frequency, K - omega^2 M = 0, and Nelson's bordered system for the change of a mode
+  // is singular: the perturbed cases of omega_h (and of the density, which sets the section's
+  // mass through mass_ratio) cannot be built. Every row of those parameters is `failed`, NaN;
+  // the analysis itself is fine.
+  const auto tree = section_tree({{"section.cg_offset", "0.0"}, {"section.omega_h", "100"}});
+  const auto r = stability::analyse_case(definition(tree, {"section.omega_h", "flight.density"}));
+  REQUIRE(r.status == stability::CaseStatus::Ok);
+  REQUIRE(!r.sensitivities.empty());
+  for (const auto& s : r.sensitivities) {
+    INFO(s.parameter << " -> " << s.quantity << " (" << s.mode << ")");
+    CHECK(s.status == "failed");
+    CHECK(std::isnan(s.derivative));
+    CHECK(std::isnan(s.normalised));
   }
 }
