@@ -462,3 +462,44 @@ TEST_CASE("status failed: the modes of the perturbed structure cannot be formed"
     CHECK(std::isnan(s.normalised));
   }
 }
+
+TEST_CASE("status tangency: a damping threshold that touches the minimum of a mode", "[sensitivity]") {
+  // A symmetric section (CG on the elastic axis, omega_h = omega_theta) with quasi-steady
+  // aerodynamics: its pitch mode has a shallow negative minimum of damping at a low airspeed.
+  // With the threshold zeta_s 1e-14 short of -zeta*, g = zeta + zeta_s dips below zero on
+  // V* +- 4e-5 m/s only (an airspeed of the sweep is put at V* so that the analysis sees the
+  // dip): the onset and recovery found there are where the curve touches the threshold,
+  // |zeta_V| V ~ 3e-9 < 1e-8, and have no crossing derivative.
+  auto tree = section_tree({{"section.cg_offset", "0.0"}, {"section.omega_h", "100"},
+                            {"aero.model", "quasi_steady"},
+                            {"flight.velocity", "{start: 1, stop: 20, num: 20}"},
+                            {"section.structural_damping", "0.0"}});
+  const std::string key = "section.structural_damping";
+  const auto first = stability::analyse_case(definition(tree, {key}));
+  REQUIRE(first.status == stability::CaseStatus::Ok);
+  const auto* least = find_row(first, key, "least_damping", "1T");
+  REQUIRE(least);
+  REQUIRE(least->status == "ok");
+  const double v_star = least->event_velocity, zeta_star = least->quantity_value;
+  REQUIRE(zeta_star < 0);
+  std::vector<double> velocity;
+  for (int v = 1; v <= 20; ++v) velocity.push_back(v);
+  velocity.insert(std::upper_bound(velocity.begin(), velocity.end(), v_star), v_star);
+  study::Value list = study::Value::sequence();
+  for (const double v : velocity) list.push_back(study::Value::number(v));
+  study::set_path(tree, "flight.velocity", list);
+  study::set_path(tree, key, study::Value::number(-zeta_star - 1e-14));
+  const auto r = stability::analyse_case(definition(tree, {key}));
+  REQUIRE(r.status == stability::CaseStatus::Ok);
+  int touching = 0;
+  for (const auto& s : r.sensitivities)
+    if (s.mode == "1T" && (s.quantity == "flutter_onset" || s.quantity == "flutter_recovery")) {
+      INFO(s.quantity << " at " << s.event_velocity);
+      CHECK(std::abs(s.event_velocity - v_star) < 1e-3);
+      CHECK(s.status == "tangency");
+      CHECK(std::isnan(s.derivative));
+      CHECK(std::isnan(s.normalised));
+      ++touching;
+    }
+  CHECK(touching == 2);
+}
