@@ -510,17 +510,12 @@ TEST_CASE("status not_located: a corner minimum whose one-sided slopes cannot be
   // confirms a corner from the one-sided slopes over 1e-6 and 2e-6 of V on either side, each inside
   // one piece of the data. A second grid line 1.5e-6 of V above the first leaves no such piece
   // after the corner: the minimum is `not_located`. With the single line it is `ok`.
-  const auto run = [](const std::string& mach, const std::string& lift) {
+  const auto run = [](const std::string& mach, const std::string& lift, const std::string& moment) {
     const std::string table = (std::filesystem::temp_directory_path() /
                                fmt::format("ccflutter_sensitivity_corner_{}.yaml", ::getpid())).string();
     std::ofstream(table) << "airfoil_table: corner\nalpha: 0\nextrapolation: error\n"
                             "interpolation: bilinear\nmach: " << mach << "\ncmu: [0.0, 0.01]\n"
-                            "lift_slope: " << lift << "\nmoment_slope: [" << [&] {
-                              std::string rows;
-                              for (std::size_t i = 0, n = std::count(mach.begin(), mach.end(), ',') + 1; i < n; ++i)
-                                rows += std::string(i ? ", " : "") + "[0.0, 0.0]";
-                              return rows;
-                            }() << "]\n";
+                            "lift_slope: " << lift << "\nmoment_slope: " << moment << "\n";
     const auto tree = section_tree({{"flight.speed_of_sound", "1000"},
                                     {"flight.velocity", "{start: 150, stop: 300, num: 16}"},
                                     {"aero.model", "leishman"},
@@ -529,7 +524,8 @@ TEST_CASE("status not_located: a corner minimum whose one-sided slopes cannot be
     std::filesystem::remove(table);
     return r;
   };
-  const auto one = run("[0.04, 0.2, 0.35]", "[[6.2832, 6.2832], [1.0, 1.0], [6.2832, 6.2832]]");
+  const auto one = run("[0.04, 0.2, 0.35]", "[[6.2832, 6.2832], [1.0, 1.0], [6.2832, 6.2832]]",
+                       "[[0.0, 0.0], [0.0, 0.0], [0.0, 0.0]]");
   REQUIRE(one.status == stability::CaseStatus::Ok);
   const auto* corner = find_row(one, "section.omega_h", "least_damping", "1B");
   REQUIRE(corner);
@@ -538,7 +534,8 @@ TEST_CASE("status not_located: a corner minimum whose one-sided slopes cannot be
   CHECK(std::isfinite(corner->derivative));
 
   const auto two = run("[0.04, 0.2, 0.2000003, 0.35]",
-                       "[[6.2832, 6.2832], [1.0, 1.0], [1.0, 1.0], [6.2832, 6.2832]]");
+                       "[[6.2832, 6.2832], [1.0, 1.0], [1.0, 1.0], [6.2832, 6.2832]]",
+                       "[[0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [0.0, 0.0]]");
   REQUIRE(two.status == stability::CaseStatus::Ok);
   for (const char* q : {"least_damping", "least_damping_velocity"}) {
     INFO(q);
