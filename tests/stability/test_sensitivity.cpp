@@ -511,8 +511,9 @@ TEST_CASE("status not_located: a corner minimum whose one-sided slopes cannot be
   // one piece of the data. A second grid line 1.5e-6 of V above the first leaves no such piece
   // after the corner: the minimum is `not_located`. With the single line it is `ok`.
   const auto run = [](const std::string& mach, const std::string& lift, const std::string& moment) {
+    // One file per table (the input cache keys tables by path).
     const std::string table = (std::filesystem::temp_directory_path() /
-                               fmt::format("ccflutter_sensitivity_corner_{}.yaml", ::getpid())).string();
+                               fmt::format("ccflutter_sensitivity_corner_{}_{}.yaml", ::getpid(), mach.size())).string();
     std::ofstream(table) << "airfoil_table: corner\nalpha: 0\nextrapolation: error\n"
                             "interpolation: bilinear\nmach: " << mach << "\ncmu: [0.0, 0.01]\n"
                             "lift_slope: " << lift << "\nmoment_slope: " << moment << "\n";
