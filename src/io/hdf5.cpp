@@ -1,7 +1,11 @@
 #include "ccflutter/io/hdf5.hpp"
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <atomic>
+#include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <functional>
@@ -54,10 +58,18 @@ Handle make_plist(hid_t cls) {
 }
 
 // Object creation without modification times: identical content gives identical bytes.
+// A group's links stay in its object header up to kCompactMembers: with HDF5's default of 8, a
+// case group (13 datasets) got a fractal heap and a B-tree of its own (the result file of 2000
+// cases is a fifth smaller without them). /cases, with a link per case, still goes dense.
+// (Attributes keep HDF5's default: compact storage of a case's 20 measured no faster.)
+constexpr unsigned kCompactMembers = 32;
 Handle untimed_plist(hid_t cls) {
   Handle p = make_plist(cls);
   if (H5Pset_obj_track_times(p.get(), 0) < 0)
     throw IoError("HDF5: cannot switch off object times" + hdf5_message());
+  if (cls != H5P_DATASET_CREATE &&
+      H5Pset_link_phase_change(p.get(), kCompactMembers, kCompactMembers * 3 / 4) < 0)
+    throw IoError("HDF5: cannot set the link storage" + hdf5_message());
   return p;
 }
 
@@ -156,6 +168,18 @@ hid_t dataset_create_plist() {
   static const hid_t p = shared_plist([] { return untimed_plist(H5P_DATASET_CREATE); });
   return p;
 }
+// Datasets of up to kCompactBytes are stored in their object header (compact layout): no separate
+// raw-data block to allocate and write, and one read of the header gets the values.
+constexpr std::size_t kCompactBytes = 16 << 10;
+hid_t compact_dataset_create_plist() {
+  static const hid_t p = shared_plist([] {
+    Handle d = untimed_plist(H5P_DATASET_CREATE);
+    if (H5Pset_layout(d.get(), H5D_COMPACT) < 0)
+      throw IoError("HDF5: cannot select the compact layout" + hdf5_message());
+    return d;
+  });
+  return p;
+}
 hid_t link_create_plist() {
   static const hid_t p = shared_plist(utf8_link_plist);
   return p;
@@ -171,6 +195,25 @@ hid_t transfer_plist() {
     return x;
   });
   return p;
+}
+
+// A scalar dataspace and the variable-length UTF-8 string type of every string attribute, made
+// once like the property lists above (a result file has some 40 attributes per case).
+hid_t scalar_space() {
+  static const hid_t s = [] {
+    Handle h(H5Screate(H5S_SCALAR));
+    if (!h) throw IoError("HDF5: cannot create a scalar dataspace" + hdf5_message());
+    return h.release();
+  }();
+  return s;
+}
+hid_t variable_string_type() {
+  static const hid_t t = [] {
+    Handle h = string_type(StringStorage::Variable, 0);
+    if (!h) throw IoError("HDF5: cannot create a string type" + hdf5_message());
+    return h.release();
+  }();
+  return t;
 }
 
 std::size_t product(const std::vector<hsize_t>& shape) {
@@ -278,19 +321,31 @@ void Object::fail(const std::string& what) const {
 }
 
 namespace {
-void write_scalar_attribute(const Object& o, const std::string& name, hid_t file_type,
-                            hid_t mem_type, const void* value) {
+// Create attribute `name`, replacing one of that name. Objects are written once, so the create
+// is tried first and the look-up (a second search of the object header) made only if it fails.
+Handle create_attribute(const Object& o, const std::string& name, hid_t file_type, hid_t space) {
+  Handle attr(H5Acreate2(o.id(), name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT));
+  if (attr) return attr;
+  // (every HDF5 call clears the error stack: the second create gives HDF5's message)
   if (H5Aexists(o.id(), name.c_str()) > 0 && H5Adelete(o.id(), name.c_str()) < 0)
     o.fail("cannot replace attribute '" + name + "'");
-  Handle space(H5Screate(H5S_SCALAR));
-  Handle attr(H5Acreate2(o.id(), name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT));
-  if (!attr || H5Awrite(attr.get(), mem_type, value) < 0)
-    o.fail("cannot write attribute '" + name + "'");
+  attr = Handle(H5Acreate2(o.id(), name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT));
+  if (!attr) o.fail("cannot create attribute '" + name + "'");
+  return attr;
 }
 
+void write_scalar_attribute(const Object& o, const std::string& name, hid_t file_type,
+                            hid_t mem_type, const void* value) {
+  Handle attr = create_attribute(o, name, file_type, scalar_space());
+  if (H5Awrite(attr.get(), mem_type, value) < 0) o.fail("cannot write attribute '" + name + "'");
+}
+
+// Open attribute `name`; only when that fails is it looked up, to tell missing from unreadable.
 Handle open_attribute(const Object& o, const std::string& name) {
-  if (H5Aexists(o.id(), name.c_str()) <= 0) o.fail("missing attribute '" + name + "'");
   Handle attr(H5Aopen(o.id(), name.c_str(), H5P_DEFAULT));
+  if (attr) return attr;
+  if (H5Aexists(o.id(), name.c_str()) <= 0) o.fail("missing attribute '" + name + "'");
+  attr = Handle(H5Aopen(o.id(), name.c_str(), H5P_DEFAULT));  // again, for HDF5's message
   if (!attr) o.fail("cannot open attribute '" + name + "'");
   return attr;
 }
@@ -317,9 +372,8 @@ T read_numeric_attribute(const Object& o, const std::string& name, hid_t mem_typ
 
 void Object::write_attribute(const std::string& name, const std::string& value) const {
   // Variable length: h5py and h5dump show these as plain strings.
-  Handle type = string_type(StringStorage::Variable, 0);
   const char* p = value.c_str();
-  write_scalar_attribute(*this, name, type.get(), type.get(), &p);
+  write_scalar_attribute(*this, name, variable_string_type(), variable_string_type(), &p);
 }
 
 void Object::write_attribute(const std::string& name, const char* value) const {
@@ -340,15 +394,13 @@ void Object::write_attribute(const std::string& name, double value) const {
 
 void Object::write_attribute(const std::string& name,
                              const std::vector<std::string>& values) const {
-  if (H5Aexists(id(), name.c_str()) > 0 && H5Adelete(id(), name.c_str()) < 0)
-    fail("cannot replace attribute '" + name + "'");
-  Handle type = string_type(StringStorage::Variable, 0);
+  const hid_t type = variable_string_type();
   const hsize_t n = values.size();
   Handle space(values.empty() ? H5Screate(H5S_NULL) : H5Screate_simple(1, &n, nullptr));
-  Handle attr(H5Acreate2(id(), name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT));
-  if (!attr) fail("cannot create attribute '" + name + "'");
+  if (!space) fail("cannot create the dataspace of attribute '" + name + "'");
+  Handle attr = create_attribute(*this, name, type, space.get());
   auto p = pointers(values);
-  if (!values.empty() && H5Awrite(attr.get(), type.get(), p.data()) < 0)
+  if (!values.empty() && H5Awrite(attr.get(), type, p.data()) < 0)
     fail("cannot write attribute '" + name + "'");
 }
 
@@ -628,17 +680,29 @@ Group Group::create_group(const std::string& name) const {
   return Group(std::move(g), file_, child_path(name));
 }
 
+// Open first and look the name up only when that fails (to tell missing from unreadable): one
+// search of the group instead of two. A name with '/' is a path, never a member.
 Group Group::open_group(const std::string& name) const {
-  if (!contains(name)) fail("missing group '" + name + "'");
-  Handle g(H5Gopen2(id(), name.c_str(), H5P_DEFAULT));
-  if (!g) fail("cannot open group '" + name + "'");
+  Handle g;
+  if (!name.empty() && name.find('/') == std::string::npos)
+    g = Handle(H5Gopen2(id(), name.c_str(), H5P_DEFAULT));
+  if (!g) {
+    if (!contains(name)) fail("missing group '" + name + "'");
+    g = Handle(H5Gopen2(id(), name.c_str(), H5P_DEFAULT));  // again, for HDF5's message
+    if (!g) fail("cannot open group '" + name + "'");
+  }
   return Group(std::move(g), file_, child_path(name));
 }
 
 Dataset Group::open_dataset(const std::string& name) const {
-  if (!contains(name)) fail("missing dataset '" + name + "'");
-  Handle d(H5Dopen2(id(), name.c_str(), H5P_DEFAULT));
-  if (!d) fail("cannot open dataset '" + name + "'");
+  Handle d;
+  if (!name.empty() && name.find('/') == std::string::npos)
+    d = Handle(H5Dopen2(id(), name.c_str(), H5P_DEFAULT));
+  if (!d) {
+    if (!contains(name)) fail("missing dataset '" + name + "'");
+    d = Handle(H5Dopen2(id(), name.c_str(), H5P_DEFAULT));  // again, for HDF5's message
+    if (!d) fail("cannot open dataset '" + name + "'");
+  }
   return Dataset(std::move(d), file_, child_path(name));
 }
 
@@ -667,8 +731,11 @@ std::vector<std::string> Group::member_names() const {
 Dataset Group::create_dataset(const std::string& name, hid_t file_type,
                               const std::vector<hsize_t>& shape) const {
   Handle space = simple_space(shape);
-  Handle d(H5Dcreate2(id(), name.c_str(), file_type, space.get(), link_create_plist(),
-                      dataset_create_plist(), H5P_DEFAULT));
+  if (!space) fail("cannot create the dataspace of dataset '" + name + "'");
+  const std::size_t bytes = product(shape) * H5Tget_size(file_type);
+  const hid_t dcpl = bytes <= kCompactBytes ? compact_dataset_create_plist() : dataset_create_plist();
+  Handle d(H5Dcreate2(id(), name.c_str(), file_type, space.get(), link_create_plist(), dcpl,
+                      H5P_DEFAULT));
   if (!d) fail("cannot create dataset '" + name + "'");
   return Dataset(std::move(d), file_, child_path(name));
 }
@@ -857,29 +924,32 @@ std::uint32_t lookup3(const unsigned char* k, std::size_t length) {
 // HDF5 1.10.8's H5Fget_file_image clears the "open for writing" flag in the image's version 2
 // superblock but leaves the checksum of the flagged one, so the image does not open. Recompute
 // it: signature (8), version, offset size, length size, flags (1 each), four addresses, checksum.
-void fix_superblock_checksum(std::string& image, const std::string& name) {
-  auto* b = reinterpret_cast<unsigned char*>(image.data());
-  if (image.size() < 12 || std::memcmp(b, "\x89HDF\r\n\x1a\n", 8) != 0)
+// The image starts at byte `from` of `image`.
+void fix_superblock_checksum(std::string& image, std::size_t from, const std::string& name) {
+  auto* b = reinterpret_cast<unsigned char*>(image.data()) + from;
+  const std::size_t size = image.size() - from;
+  if (size < 12 || std::memcmp(b, "\x89HDF\r\n\x1a\n", 8) != 0)
     throw IoError(fmt::format("{}: the HDF5 image does not start with a superblock", name));
   if (b[8] < 2) return;  // versions 0 and 1 have no checksum
   const std::size_t covered = 12 + 4 * static_cast<std::size_t>(b[9]);
-  if (image.size() < covered + 4) throw IoError(fmt::format("{}: truncated HDF5 image", name));
+  if (size < covered + 4) throw IoError(fmt::format("{}: truncated HDF5 image", name));
   const std::uint32_t sum = lookup3(b, covered);
   for (int j = 0; j < 4; ++j) b[covered + j] = static_cast<unsigned char>(sum >> (8 * j));
 }
 
 }  // namespace
 
-std::string File::close_to_image() {
+std::string File::close_to_image(std::size_t room) {
   if (!handle_) fail_file(file_, "file already closed");
   if (H5Fflush(handle_.get(), H5F_SCOPE_GLOBAL) < 0) fail_file(file_, "cannot flush HDF5 file");
   const ssize_t size = H5Fget_file_image(handle_.get(), nullptr, 0);
   if (size < 0) fail_file(file_, "cannot take the HDF5 file image");
-  std::string image(static_cast<std::size_t>(size), '\0');
-  if (size > 0 && H5Fget_file_image(handle_.get(), image.data(), image.size()) != size)
+  std::string image(room + static_cast<std::size_t>(size), '\0');
+  if (size > 0 &&
+      H5Fget_file_image(handle_.get(), image.data() + room, static_cast<std::size_t>(size)) != size)
     fail_file(file_, "cannot copy the HDF5 file image");
   close();
-  fix_superblock_checksum(image, file_);
+  fix_superblock_checksum(image, room, file_);
   return image;
 }
 
@@ -897,6 +967,104 @@ File File::open_image(const std::string& name, const std::string& bytes) {
   Handle f(H5Fopen(image_name.c_str(), H5F_ACC_RDONLY, fapl.get()));
   if (!f) fail_file(name, "cannot open HDF5 file");
   return File(std::move(f), name, "/");
+}
+
+// ------------------------------------------------------------------ images opened in place
+
+ImageBuffer::ImageBuffer(std::size_t size) : size_(size) {
+  // Large images in transparent huge pages where the system allows them: a 40 MB result file
+  // otherwise costs 10 000 page faults to read in (a tenth of a cached rerun's CPU time).
+  constexpr std::size_t kHuge = std::size_t{2} << 20;
+  if (size >= kHuge) {
+    data_ = static_cast<char*>(std::aligned_alloc(kHuge, (size + kHuge - 1) / kHuge * kHuge));
+    if (data_) ::madvise(data_, (size + kHuge - 1) / kHuge * kHuge, MADV_HUGEPAGE);  // a hint
+  } else {
+    data_ = static_cast<char*>(std::malloc(std::max<std::size_t>(size, 1)));
+  }
+  if (!data_) throw std::bad_alloc();
+}
+ImageBuffer::~ImageBuffer() { std::free(data_); }
+ImageBuffer::ImageBuffer(ImageBuffer&& other) noexcept
+    : data_(std::exchange(other.data_, nullptr)), size_(std::exchange(other.size_, 0)) {}
+ImageBuffer& ImageBuffer::operator=(ImageBuffer&& other) noexcept {
+  if (this != &other) {
+    std::free(data_);
+    data_ = std::exchange(other.data_, nullptr);
+    size_ = std::exchange(other.size_, 0);
+  }
+  return *this;
+}
+
+namespace {
+
+// HDF5's file image callbacks (H5Pset_file_image_callbacks) that hand the core driver the
+// caller's buffer instead of copies: the property lists and the open file all use `data`; a
+// growing file reallocs it; nothing is freed by HDF5 (the ImageBuffer owns it).
+struct InPlace {
+  char** data;
+  std::size_t* size;
+};
+
+void* in_place_malloc(std::size_t, H5FD_file_image_op_t, void* udata) {
+  return *static_cast<InPlace*>(udata)->data;
+}
+void* in_place_memcpy(void* dest, const void* src, std::size_t size, H5FD_file_image_op_t, void*) {
+  if (dest != src) std::memcpy(dest, src, size);  // never: every buffer is the same one
+  return dest;
+}
+void* in_place_realloc(void* ptr, std::size_t size, H5FD_file_image_op_t, void* udata) {
+  auto* u = static_cast<InPlace*>(udata);
+  void* grown = std::realloc(ptr, std::max<std::size_t>(size, 1));
+  if (!grown) return nullptr;
+  *u->data = static_cast<char*>(grown);
+  *u->size = size;
+  return grown;
+}
+herr_t in_place_free(void*, H5FD_file_image_op_t, void*) { return 0; }
+void* in_place_udata_copy(void* udata) { return udata; }
+herr_t in_place_udata_free(void*) { return 0; }
+
+}  // namespace
+
+File File::open_in_place(const std::string& name, ImageBuffer& image) {
+  silence_hdf5();
+  if (image.size() < 8) throw IoError(fmt::format("{}: not an HDF5 file", name));
+  // The callbacks' data must live as long as the file: kept with the image's pointers.
+  static thread_local InPlace udata;
+  udata = InPlace{&image.data_, &image.size_};
+  H5FD_file_image_callbacks_t callbacks{in_place_malloc,   in_place_memcpy,     in_place_realloc,
+                                        in_place_free,     in_place_udata_copy, in_place_udata_free,
+                                        &udata};
+  Handle fapl = make_plist(H5P_FILE_ACCESS);
+  H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18);  // as File::create
+  H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG);
+  if (H5Pset_fapl_core(fapl.get(), std::size_t{1} << 16, 0) < 0 ||
+      H5Pset_file_image_callbacks(fapl.get(), &callbacks) < 0 ||
+      H5Pset_file_image(fapl.get(), image.data(), image.size()) < 0)
+    fail_file(name, "cannot hand the file image to HDF5");
+  static std::atomic<unsigned long> images{0};
+  const std::string image_name = fmt::format("/proc/self/ccflutter-in-place-{}", images++);
+  Handle f(H5Fopen(image_name.c_str(), H5F_ACC_RDWR, fapl.get()));
+  if (!f) fail_file(name, "cannot open HDF5 file");
+  return File(std::move(f), name, "/");
+}
+
+void File::close_in_place(ImageBuffer& image) {
+  close();
+  // The file ends at the end-of-file address of its superblock (version 2 or 3: signature 8,
+  // version, offset size, length size, flags, then base, extension and end-of-file addresses;
+  // HDF5 writes the last as an absolute address); the core driver's buffer may be longer.
+  const char* data = image.data();
+  std::size_t at = 0;
+  while (at + 48 <= image.size() && std::memcmp(data + at, "\x89HDF\r\n\x1a\n", 8) != 0)
+    at = at == 0 ? 512 : at * 2;  // where HDF5 looks for a superblock
+  if (at + 48 > image.size() || (data[at + 8] != 2 && data[at + 8] != 3) || data[at + 9] != 8)
+    fail_file(file_, "the image has no version 2 superblock with 8-byte addresses");
+  std::uint64_t eof = 0;
+  for (int j = 0; j < 8; ++j)
+    eof |= static_cast<std::uint64_t>(static_cast<unsigned char>(data[at + 28 + j])) << (8 * j);
+  if (eof > image.size() || eof < at) fail_file(file_, "the image is shorter than its superblock says");
+  image.size_ = static_cast<std::size_t>(eof);
 }
 
 void File::close() {
