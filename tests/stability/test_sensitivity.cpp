@@ -6,7 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <map>
+
+#include <unistd.h>
 
 #include <fmt/format.h>
 
@@ -379,5 +383,168 @@ TEST_CASE("location of the baseline 1T minimum: the reference against its step",
       for (const double o : {-2 * H, -H, H, 2 * H}) y[k++] = rows_of(analyse_at(tree, key, theta + o), key)[i].quantity_value;
       fmt::print("  H {:.3g}: 4th-order difference {:.10g}\n", H, (8 * (y[2] - y[1]) - (y[3] - y[0])) / (12 * H));
     }
+  }
+}
+
+// ---- the statuses of rows without a number, each reached by a whole case (SENSITIVITIES.md)
+
+namespace {
+
+/// The Hodges & Pierce typical section of tests/data (VALIDATION.md V2) with overrides.
+study::Value section_tree(const std::vector<std::pair<std::string, std::string>>& overrides) {
+  study::Value tree =
+      study::load_yaml_file(std::string(CCFLUTTER_SOURCE_DIR) + "/tests/data/configs/hodges_pierce.yaml");
+  for (const auto& [key, yaml] : overrides) study::set_path(tree, key, study::parse_yaml(yaml, "test"));
+  return tree;
+}
+
+const Sensitivity* find_row(const stability::CaseResult& r, const std::string& parameter,
+                            const std::string& quantity, const std::string& mode) {
+  for (const auto& s : r.sensitivities)
+    if (s.parameter == parameter && s.quantity == quantity && s.mode == mode) return &s;
+  return nullptr;
+}
+
+}  // namespace
+
+TEST_CASE("status table_grid_line: a minimum on a Mach grid line of the airfoil table", "[sensitivity]") {
+  // A tiny table whose first Mach grid line, 0.05, is the first airspeed's Mach (50 / 1000): the
+  // plunge mode's damping rises with airspeed, so its least damping is there, and a change of the
+  // speed of sound moves the stencil's Mach to either side of the line, where the two one-sided
+  // derivatives differ. The pitch mode's least damping sits at the last airspeed, on the line
+  // Mach 0.3, likewise. Omega_h, which leaves the Mach number alone, has derivatives.
+  const std::string table = (std::filesystem::temp_directory_path() /
+                             fmt::format("ccflutter_sensitivity_grid_{}.yaml", ::getpid())).string();
+  std::ofstream(table) << "airfoil_table: tiny\nalpha: 0\nextrapolation: error\ninterpolation: bilinear\n"
+                          "mach: [0.05, 0.1, 0.2, 0.3]\ncmu: [0.0, 0.01]\n"
+                          "lift_slope: [[6.2832, 6.0], [6.3, 6.0], [6.5, 6.0], [6.9, 6.0]]\n"
+                          "moment_slope: [[0.0, 0.1], [0.0, 0.1], [0.0, 0.1], [0.0, 0.1]]\n";
+  const auto tree = section_tree({{"flight.speed_of_sound", "1000"},
+                                  {"flight.velocity", "{start: 50, stop: 300, num: 26}"},
+                                  {"aero.model", "leishman"},
+                                  {"section.airfoil", "{file: " + table + "}"}});
+  const auto r = stability::analyse_case(definition(tree, {"flight.speed_of_sound", "section.omega_h"}));
+  std::filesystem::remove(table);
+  REQUIRE(r.status == stability::CaseStatus::Ok);
+  for (const char* mode : {"1B", "1T"}) {
+    INFO(mode);
+    const auto* on_line = find_row(r, "flight.speed_of_sound", "least_damping", mode);
+    REQUIRE(on_line);
+    CHECK(on_line->status == "table_grid_line");
+    CHECK(std::isnan(on_line->derivative));
+    CHECK(std::isnan(on_line->normalised));
+    // Its location stays at the end of the sweep whatever the data there: 0, not a grid-line NaN.
+    const auto* where = find_row(r, "flight.speed_of_sound", "least_damping_velocity", mode);
+    REQUIRE(where);
+    CHECK(where->status == "sweep_end");
+    CHECK(where->derivative == 0.0);
+    const auto* off_line = find_row(r, "section.omega_h", "least_damping", mode);
+    REQUIRE(off_line);
+    CHECK(off_line->status == "ok");
+    CHECK(std::isfinite(off_line->derivative));
+  }
+}
+
+TEST_CASE("status failed: the modes of the perturbed structure cannot be formed", "[sensitivity]") {
+  // omega_h = omega_theta with the CG on the elastic axis: the section's two structural modes
+  // have one frequency, K - omega^2 M = 0, and Nelson's bordered system for the change of a mode
+  // is singular: the perturbed cases of omega_h (and of the density, which sets the section's
+  // mass through mass_ratio) cannot be built. Every row of those parameters is `failed`, NaN;
+  // the analysis itself is fine.
+  const auto tree = section_tree({{"section.cg_offset", "0.0"}, {"section.omega_h", "100"}});
+  const auto r = stability::analyse_case(definition(tree, {"section.omega_h", "flight.density"}));
+  REQUIRE(r.status == stability::CaseStatus::Ok);
+  REQUIRE(!r.sensitivities.empty());
+  for (const auto& s : r.sensitivities) {
+    INFO(s.parameter << " -> " << s.quantity << " (" << s.mode << ")");
+    CHECK(s.status == "failed");
+    CHECK(std::isnan(s.derivative));
+    CHECK(std::isnan(s.normalised));
+  }
+}
+
+TEST_CASE("status tangency: a damping threshold that touches the minimum of a mode", "[sensitivity]") {
+  // A symmetric section (CG on the elastic axis, omega_h = omega_theta) with quasi-steady
+  // aerodynamics: its pitch mode has a shallow negative minimum of damping at a low airspeed.
+  // With the threshold zeta_s 1e-14 short of -zeta*, g = zeta + zeta_s dips below zero on
+  // V* +- 4e-5 m/s only (an airspeed of the sweep is put at V* so that the analysis sees the
+  // dip): the onset and recovery found there are where the curve touches the threshold,
+  // |zeta_V| V ~ 3e-9 < 1e-8, and have no crossing derivative.
+  auto tree = section_tree({{"section.cg_offset", "0.0"}, {"section.omega_h", "100"},
+                            {"aero.model", "quasi_steady"},
+                            {"flight.velocity", "{start: 1, stop: 20, num: 20}"},
+                            {"section.structural_damping", "0.0"}});
+  const std::string key = "section.structural_damping";
+  const auto first = stability::analyse_case(definition(tree, {key}));
+  REQUIRE(first.status == stability::CaseStatus::Ok);
+  const auto* least = find_row(first, key, "least_damping", "1T");
+  REQUIRE(least);
+  REQUIRE(least->status == "ok");
+  const double v_star = least->event_velocity, zeta_star = least->quantity_value;
+  REQUIRE(zeta_star < 0);
+  std::vector<double> velocity;
+  for (int v = 1; v <= 20; ++v) velocity.push_back(v);
+  velocity.insert(std::upper_bound(velocity.begin(), velocity.end(), v_star), v_star);
+  study::Value list = study::Value::sequence();
+  for (const double v : velocity) list.push_back(study::Value::number(v));
+  study::set_path(tree, "flight.velocity", list);
+  study::set_path(tree, key, study::Value::number(-zeta_star - 1e-14));
+  const auto r = stability::analyse_case(definition(tree, {key}));
+  REQUIRE(r.status == stability::CaseStatus::Ok);
+  int touching = 0;
+  for (const auto& s : r.sensitivities)
+    if (s.mode == "1T" && (s.quantity == "flutter_onset" || s.quantity == "flutter_recovery")) {
+      INFO(s.quantity << " at " << s.event_velocity);
+      CHECK(std::abs(s.event_velocity - v_star) < 1e-3);
+      CHECK(s.status == "tangency");
+      CHECK(std::isnan(s.derivative));
+      CHECK(std::isnan(s.normalised));
+      ++touching;
+    }
+  CHECK(touching == 2);
+}
+
+TEST_CASE("status not_located: a corner minimum whose one-sided slopes cannot be formed", "[sensitivity]") {
+  // The lift slope of a table falls from 2 pi to 1 up to Mach 0.2 and rises after: the plunge
+  // mode's damping has a corner minimum on that grid line (200 m/s at a = 1000 m/s). The engine
+  // confirms a corner from the one-sided slopes over 1e-6 and 2e-6 of V on either side, each inside
+  // one piece of the data. A second grid line 1.5e-6 of V above the first leaves no such piece
+  // after the corner: the minimum is `not_located`. With the single line it is `ok`.
+  const auto run = [](const std::string& mach, const std::string& lift, const std::string& moment) {
+    // One file per table (the input cache keys tables by path).
+    const std::string table = (std::filesystem::temp_directory_path() /
+                               fmt::format("ccflutter_sensitivity_corner_{}_{}.yaml", ::getpid(), mach.size())).string();
+    std::ofstream(table) << "airfoil_table: corner\nalpha: 0\nextrapolation: error\n"
+                            "interpolation: bilinear\nmach: " << mach << "\ncmu: [0.0, 0.01]\n"
+                            "lift_slope: " << lift << "\nmoment_slope: " << moment << "\n";
+    const auto tree = section_tree({{"flight.speed_of_sound", "1000"},
+                                    {"flight.velocity", "{start: 150, stop: 300, num: 16}"},
+                                    {"aero.model", "leishman"},
+                                    {"section.airfoil", "{file: " + table + "}"}});
+    auto r = stability::analyse_case(definition(tree, {"section.omega_h"}));
+    std::filesystem::remove(table);
+    return r;
+  };
+  const auto one = run("[0.04, 0.2, 0.35]", "[[6.2832, 6.2832], [1.0, 1.0], [6.2832, 6.2832]]",
+                       "[[0.0, 0.0], [0.0, 0.0], [0.0, 0.0]]");
+  REQUIRE(one.status == stability::CaseStatus::Ok);
+  const auto* corner = find_row(one, "section.omega_h", "least_damping", "1B");
+  REQUIRE(corner);
+  CHECK(corner->event_velocity == Approx(200.0).epsilon(1e-9));
+  CHECK(corner->status == "ok");
+  CHECK(std::isfinite(corner->derivative));
+
+  const auto two = run("[0.04, 0.2, 0.2000003, 0.35]",
+                       "[[6.2832, 6.2832], [1.0, 1.0], [1.0, 1.0], [6.2832, 6.2832]]",
+                       "[[0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [0.0, 0.0]]");
+  REQUIRE(two.status == stability::CaseStatus::Ok);
+  for (const char* q : {"least_damping", "least_damping_velocity"}) {
+    INFO(q);
+    const auto* s = find_row(two, "section.omega_h", q, "1B");
+    REQUIRE(s);
+    CHECK(s->event_velocity == Approx(200.0).epsilon(1e-9));
+    CHECK(s->status == "not_located");
+    CHECK(std::isnan(s->derivative));
+    CHECK(std::isnan(s->normalised));
   }
 }
