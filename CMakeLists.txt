@@ -13,6 +13,7 @@ option(CCFLUTTER_BENCH "Build the Google Benchmark benchmarks" OFF)
 option(CCFLUTTER_FUZZ "Build the libFuzzer config-loader target (clang only)" OFF)
 option(CCFLUTTER_FUZZ_CLI "Build the libFuzzer command-line target (clang, with the sanitized library)" OFF)
 set(CCFLUTTER_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined or thread")
+set(CCFLUTTER_NO_SANITIZE "" CACHE STRING "Checks left out of CCFLUTTER_SANITIZE, e.g. alignment,object-size")
 
 # Unity (jumbo) build by default: Eigen, CLI11 and Catch2 are header-only, and compiling them once
 # per batch of six sources instead of once per source halves the compile time (468 against 270
@@ -101,6 +102,11 @@ if(CCFLUTTER_SANITIZE)
   # -g1: line tables are all a sanitizer report needs, and they compile much faster than -g.
   add_compile_options(-fsanitize=${CCFLUTTER_SANITIZE} -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=${CCFLUTTER_SANITIZE})
+  if(CCFLUTTER_NO_SANITIZE)
+    # after -fsanitize: clang applies these flags in order, so an earlier -fno-sanitize is undone
+    add_compile_options(-fno-sanitize=${CCFLUTTER_NO_SANITIZE})
+    add_link_options(-fno-sanitize=${CCFLUTTER_NO_SANITIZE})
+  endif()
 endif()
 
 # Version and commit, recorded as provenance in every result file and case ("-dirty" when tracked

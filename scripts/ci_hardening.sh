@@ -45,11 +45,11 @@ stage() {  # stage NAME COMMAND...: run, time, remember
 # ASan alone, 71 with ASan + alignment, 83 with ASan + object-size, 39 with every other UBSan check),
 # and both are covered otherwise: ASan itself reports every out-of-bounds access that object-size
 # would, and Eigen's own unaligned-array assertions are on (no NDEBUG here).
-UBSAN_SKIPPED="-fno-sanitize=alignment,object-size"
+UBSAN_SKIPPED=alignment,object-size
 
 asan_configure() {
   cmake -S . -B build-asan "${SANITIZER_CMAKE[@]}" -DCCFLUTTER_SANITIZE=address,undefined \
-    "-DCMAKE_CXX_FLAGS=$UBSAN_SKIPPED" "-DCMAKE_C_FLAGS=$UBSAN_SKIPPED" \
+    -DCCFLUTTER_NO_SANITIZE=$UBSAN_SKIPPED \
     -DCCFLUTTER_FUZZ_CLI=ON >/dev/null
 }
 
