@@ -149,22 +149,30 @@ TEST_CASE("a search study answers SIGINT and SIGTERM between and inside its roun
   // cost came down: too short for the later signal), rounds of a fraction of a second
   const std::string dense = "flight.velocity={start: 80, stop: 1000, num: 5000}";
   const std::string cache = (dir / "cache").string();
-  int index = 0;
+  int index = 0, cut_short = 0;
   for (const int sig : {SIGINT, SIGTERM}) {
     for (const double delay : {0.4, 1.2}) {
       const std::string out = (dir / ("s" + std::to_string(index++) + ".h5")).string();
       Launch l;
-      l.args = {"run", study, "-q", "-j", "2", "--cache", cache, "--set", dense, "-o", out};
+      l.args = {"run", study, "-j", "2", "--cache", cache, "--set", dense, "-o", out};
       Child child(l);
       auto [r, was_running] = interrupt(child, sig, [&] { return child.seconds() > delay; });
       if (!was_running) continue;  // a fast machine finished first
+      INFO(r.err);
       CHECK(r.signal == 0);
       CHECK(r.exit_code == 130);
       CHECK(r.err.find("interrupted by") != std::string::npos);
-      if (fs::exists(out)) CHECK_FALSE(ccflutter::io::read_result_file(out).complete);
+      if (fs::exists(out)) {
+        // A signal during the rounds leaves complete = false and says so; one that arrives while
+        // the last file is written (or after) leaves a whole file that says it is complete.
+        const bool complete = ccflutter::io::read_result_file(out).complete;
+        CHECK(complete == (r.err.find("INTERRUPTED (complete=false)") == std::string::npos));
+        if (!complete) ++cut_short;
+      }
       CHECK(temporaries_under(dir).empty());
     }
   }
+  CHECK(cut_short > 0);  // the early signals (0.4 s into a 1.5 s search) arrive during the rounds
   fs::remove_all(dir);
 }
 
