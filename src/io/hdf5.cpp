@@ -880,7 +880,13 @@ File File::create_in_memory(const std::string& name, std::size_t user_block,
   H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG);
   if (H5Pset_fapl_core(fapl.get(), std::max<std::size_t>(increment, 4096), 0) < 0)
     fail_file(name, "cannot select HDF5's in-memory driver");
-  Handle f(H5Fcreate(name.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()));
+  // Under a name no file can have: H5Fcreate first tries to open the name (to see whether the
+  // file is open already), and the core driver reads an existing file of that name whole into
+  // memory: the previous result file at the output path, every run (issue 14). `name` stays
+  // the one in messages.
+  static std::atomic<unsigned long> created{0};
+  const std::string memory_name = fmt::format("/proc/self/ccflutter-new-image-{}", created++);
+  Handle f(H5Fcreate(memory_name.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()));
   if (!f) fail_file(name, "cannot create HDF5 file in memory");
   return File(std::move(f), name, "/");
 }

@@ -205,6 +205,8 @@ int remove_stale_temporaries(const fs::path& dir,
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     std::smatch m;
     const std::string name = it->path().filename().string();
+    // the regex only for names that can match: a shared /tmp of 1700 files cost 2 ms of regex
+    if (name.find(".tmp.") == std::string::npos) continue;
     if (!std::regex_match(name, m, temporary) || !ours(m[1]) || process_alive(std::stol(m[2])))
       continue;
     std::error_code e;
@@ -588,33 +590,39 @@ RunReport run_study(const LoadedStudy& study, const std::vector<PlannedCase>& pl
     shared->to_run = to_run;
     shared->delivery.running = 1;
     std::thread workers([shared, threads, &study, &plan, &stop] {
-      tbb::task_arena arena(threads);
-      arena.execute([&] {
-        tbb::task_group group;
-        for (int t = 0; t < threads; ++t)
-          group.run([&] {
-            for (;;) {
-              if (stop.load()) return;
-              const std::size_t k = shared->next.fetch_add(1);
-              if (k >= shared->to_run.size()) return;
-              const std::size_t slot = shared->to_run[k];
-              const int index = plan[slot].index;
-              {
-                std::lock_guard<std::mutex> lock(shared->delivery.mutex);
-                ++shared->delivery.computing;
-              }
-              const auto start = std::chrono::steady_clock::now();
-              auto result = compute_case(study, index, shared->structures);
-              const double seconds =
-                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-              std::lock_guard<std::mutex> lock(shared->delivery.mutex);
-              --shared->delivery.computing;
-              shared->delivery.done.push_back(ComputedCase{slot, std::move(result), seconds, false});
-              shared->delivery.ready.notify_one();
-            }
-          });
-        group.wait();
-      });
+      const auto work = [&] {
+        for (;;) {
+          if (stop.load()) return;
+          const std::size_t k = shared->next.fetch_add(1);
+          if (k >= shared->to_run.size()) return;
+          const std::size_t slot = shared->to_run[k];
+          const int index = plan[slot].index;
+          {
+            std::lock_guard<std::mutex> lock(shared->delivery.mutex);
+            ++shared->delivery.computing;
+          }
+          const auto start = std::chrono::steady_clock::now();
+          auto result = compute_case(study, index, shared->structures);
+          const double seconds =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          std::lock_guard<std::mutex> lock(shared->delivery.mutex);
+          --shared->delivery.computing;
+          shared->delivery.done.push_back(ComputedCase{slot, std::move(result), seconds, false});
+          shared->delivery.ready.notify_one();
+        }
+      };
+      // One thread needs no pool: starting oneTBB's (its allocator and thread-binding libraries
+      // loaded, its arena made) was 5 % of a one-case run (issue 14).
+      if (threads == 1) {
+        work();
+      } else {
+        tbb::task_arena arena(threads);
+        arena.execute([&] {
+          tbb::task_group group;
+          for (int t = 0; t < threads; ++t) group.run(work);
+          group.wait();
+        });
+      }
       std::lock_guard<std::mutex> lock(shared->delivery.mutex);
       shared->delivery.running = 0;
       shared->delivery.ready.notify_one();
