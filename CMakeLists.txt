@@ -211,6 +211,14 @@ if(CCFLUTTER_FUZZ_CLI)
 endif()
 target_compile_options(ccflutter PRIVATE -Wall -Wextra)
 target_link_libraries(ccflutter PRIVATE ccflutter::core CLI11::CLI11 ${CCFLUTTER_YAML_LIBRARIES} nlohmann_json::nlohmann_json)
+# Start-up (issue 14): a position-dependent executable has no relative relocations to apply at
+# each start (19 000 of them wrote 100 pages of .data.rel.ro: 100 copy-on-write page faults, the
+# dearest thing a process does on this VM). `ccflutter --version` 15.4 -> 14.0 ms task-clock.
+# The price is no address randomisation of the executable's own image (the libraries keep it).
+option(CCFLUTTER_NO_PIE "Link the ccflutter executable position-dependent (faster start-up)" ON)
+if(CCFLUTTER_NO_PIE AND NOT CCFLUTTER_SANITIZE)
+  target_link_options(ccflutter PRIVATE -no-pie)
+endif()
 
 if(CCFLUTTER_TESTS)
   find_package(Catch2 2 REQUIRED)
