@@ -1,6 +1,6 @@
 #include "ccflutter/io/checksum.hpp"
 
-#include <openssl/evp.h>
+#include <openssl/sha.h>
 
 #include <cstdint>
 #include <cstring>
@@ -13,15 +13,18 @@ namespace ccflutter::io {
 namespace {
 
 // Incremental SHA-256 over a canonical serialisation: sizes and values little-endian.
+// OpenSSL's SHA256_* functions, not EVP: EVP loads OpenSSL 3's default provider on first use,
+// 1.2 ms of every process (issue 14); the digests are the same. (Deprecated in OpenSSL 3,
+// kept by Debian's build.)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
 class Digest {
  public:
-  Digest() : ctx_(EVP_MD_CTX_new(), EVP_MD_CTX_free) {
-    if (!ctx_ || EVP_DigestInit_ex(ctx_.get(), EVP_sha256(), nullptr) != 1)
-      throw Error("OpenSSL: cannot initialise SHA-256");
+  Digest() {
+    if (SHA256_Init(&ctx_) != 1) throw Error("OpenSSL: cannot initialise SHA-256");
   }
   void bytes(const void* data, std::size_t n) {
-    if (n > 0 && EVP_DigestUpdate(ctx_.get(), data, n) != 1)
-      throw Error("OpenSSL: SHA-256 update failed");
+    if (n > 0 && SHA256_Update(&ctx_, data, n) != 1) throw Error("OpenSSL: SHA-256 update failed");
   }
   void u64(std::uint64_t v) {
     unsigned char b[8];
@@ -54,17 +57,21 @@ class Digest {
       for (Eigen::Index j = 0; j < m.cols(); ++j) element(m(i, j));
   }
   std::string hex() {
-    unsigned char out[EVP_MAX_MD_SIZE];
-    unsigned int n = 0;
-    if (EVP_DigestFinal_ex(ctx_.get(), out, &n) != 1) throw Error("OpenSSL: SHA-256 final failed");
-    std::string h;
-    for (unsigned int k = 0; k < n; ++k) h += fmt::format("{:02x}", out[k]);
+    unsigned char out[SHA256_DIGEST_LENGTH];
+    if (SHA256_Final(out, &ctx_) != 1) throw Error("OpenSSL: SHA-256 final failed");
+    static constexpr char kHex[] = "0123456789abcdef";
+    std::string h(2 * SHA256_DIGEST_LENGTH, '0');
+    for (int k = 0; k < SHA256_DIGEST_LENGTH; ++k) {
+      h[2 * k] = kHex[out[k] >> 4];
+      h[2 * k + 1] = kHex[out[k] & 15];
+    }
     return h;
   }
 
  private:
-  std::unique_ptr<EVP_MD_CTX, void (*)(EVP_MD_CTX*)> ctx_;
+  SHA256_CTX ctx_;
 };
+#pragma GCC diagnostic pop
 
 void add_tables(Digest& d, const stability::CaseResult& r) {
   d.u64(r.crossings.size());
