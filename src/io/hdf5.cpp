@@ -22,10 +22,30 @@ namespace ccflutter::io::h5 {
 
 namespace {
 
+#if defined(__SANITIZE_ADDRESS__)
+#define CCFLUTTER_LEAK_CHECKED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define CCFLUTTER_LEAK_CHECKED 1
+#endif
+#endif
+
+// Start-up (issue 14): HDF5 shuts itself down at exit (H5close: every free list, type and
+// property class freed, 2 % of a one-case run). Nothing is left open by then (files are written
+// through in-memory images and closed by their handles), so the process just ends. Under
+// AddressSanitizer it still shuts down, for the leak check. Effective before HDF5's first call.
+void skip_shutdown_at_exit() {
+#ifndef CCFLUTTER_LEAK_CHECKED
+  static const bool once = [] { return H5dont_atexit() >= 0; }();
+  (void)once;
+#endif
+}
+
 // HDF5's error stack is per thread in the thread-safe build, and so is its automatic printing.
 void silence_hdf5() {
   thread_local bool silenced = false;
   if (!silenced) {
+    skip_shutdown_at_exit();
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     silenced = true;
   }

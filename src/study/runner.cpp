@@ -1,5 +1,6 @@
 #include "ccflutter/study/runner.hpp"
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/file.h>
@@ -195,24 +196,27 @@ bool process_alive(long pid) {
 }
 
 /// Remove the stale temporaries in `dir` whose final name satisfies `ours`; how many.
+/// readdir, not fs::directory_iterator, and the regex only for names with ".tmp.": the output
+/// folder may be a shared /tmp of thousands of files, and a path and a regex match per name
+/// were 5 % of a one-case run there (issue 14).
 int remove_stale_temporaries(const fs::path& dir,
                              const std::function<bool(const std::string&)>& ours) {
   static const std::regex temporary(R"((.+)\.tmp\.([0-9]{1,9}))");
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return 0;
+  const std::unique_ptr<DIR, int (*)(DIR*)> folder(::opendir(dir.c_str()), ::closedir);
+  if (!folder) return 0;  // missing, not a folder, unreadable
   int removed = 0;
   const auto now = fs::file_time_type::clock::now();
-  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+  while (const dirent* entry = ::readdir(folder.get())) {
+    if (!std::strstr(entry->d_name, ".tmp.")) continue;
     std::smatch m;
-    const std::string name = it->path().filename().string();
-    // the regex only for names that can match: a shared /tmp of 1700 files cost 2 ms of regex
-    if (name.find(".tmp.") == std::string::npos) continue;
+    const std::string name = entry->d_name;
     if (!std::regex_match(name, m, temporary) || !ours(m[1]) || process_alive(std::stol(m[2])))
       continue;
+    const fs::path path = dir / name;
     std::error_code e;
-    const auto written = fs::last_write_time(it->path(), e);
-    if (e || now - written < kStaleTemporaryAge || !it->is_regular_file(e)) continue;
-    removed += fs::remove(it->path(), e) ? 1 : 0;
+    const auto written = fs::last_write_time(path, e);
+    if (e || now - written < kStaleTemporaryAge || !fs::is_regular_file(path, e)) continue;
+    removed += fs::remove(path, e) ? 1 : 0;
   }
   return removed;
 }
