@@ -1024,12 +1024,20 @@ std::string table_cache_folder() {
   return "";
 }
 
+/// The cached table of YAML `hash`, read into `bytes` (the YAML text's buffer: its pages are
+/// touched already, and a fresh page costs more than reading into it, issue 14). `bytes` is
+/// left as it was when there is no cache file; otherwise its content is lost.
 std::shared_ptr<const aero::AirfoilTable> cached_table(const std::string& folder,
-                                                       const std::string& hash) {
+                                                       const std::string& hash, std::string& bytes,
+                                                       bool& overwritten) {
+  overwritten = false;
   if (folder.empty()) return nullptr;
   try {
-    const std::string bytes =
-        io::ReadableFile(table_cache_file(folder, hash)).read_all(kMaxTableCacheBytes);
+    const io::ReadableFile file(table_cache_file(folder, hash));
+    if (file.size() > kMaxTableCacheBytes) return nullptr;
+    overwritten = true;
+    bytes.resize(static_cast<std::size_t>(file.size()));
+    file.read_at(0, bytes.data(), bytes.size());
     if (bytes.size() < 128) return nullptr;
     const std::string_view body(bytes.data(), bytes.size() - 128);
     if (std::string_view(bytes).substr(bytes.size() - 128, 64) != hash ||
@@ -1083,7 +1091,20 @@ std::shared_ptr<const aero::AirfoilTable> InputCache::airfoil_table(const std::s
     if (const auto t = tables_.find(hash); t != tables_.end()) return t->second;
   }
   const std::string folder = table_cache_folder();
-  std::shared_ptr<const aero::AirfoilTable> table = cached_table(folder, hash);
+  bool overwritten = false;
+  std::shared_ptr<const aero::AirfoilTable> table = cached_table(folder, hash, text, overwritten);
+  if (!table && overwritten) {
+    // a damaged or foreign cache file: the YAML again, and the hash of what is parsed
+    try {
+      text = read_input_text(path);
+    } catch (const InputError& e) {
+      diag.append(e.diagnostics());
+      return nullptr;
+    }
+    hash = sha256_hex(text);
+    std::lock_guard<std::mutex> lock(mutex_);
+    hashes_[path] = hash;
+  }
   if (!table) {
     try {
       Diagnostics local;
