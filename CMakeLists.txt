@@ -217,6 +217,16 @@ if(CCFLUTTER_TESTS)
   include(CTest)
   include(Catch)
   add_library(ccflutter_test_main STATIC tests/test_main.cpp)
+  # Catch2's runner (CATCH_CONFIG_MAIN: the framework's implementation, not a test) needs neither
+  # the optimiser nor a sanitizer, and was the costliest single file of the sanitizer builds: at -O0
+  # and uninstrumented it compiles in 6 CPU-s instead of 44 (clang, ASan+UBSan -O1 -g1) and in 13
+  # instead of 26 (gcc -O3). The tests themselves stay instrumented and optimised.
+  set(test_main_options -O0)
+  if(CCFLUTTER_SANITIZE)
+    list(APPEND test_main_options -fno-sanitize=all)
+  endif()
+  set_source_files_properties(tests/test_main.cpp PROPERTIES COMPILE_OPTIONS "${test_main_options}"
+                              SKIP_UNITY_BUILD_INCLUSION ON)
   target_link_libraries(ccflutter_test_main PUBLIC Catch2::Catch2 ccflutter::core)
   target_compile_definitions(ccflutter_test_main PUBLIC
     CCFLUTTER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
