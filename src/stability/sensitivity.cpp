@@ -282,8 +282,9 @@ constexpr double kCrossingCheck = 1e-6;
 /// |zeta_V| V below this: the root touches the threshold (tangency), no crossing derivative.
 constexpr double kTangencySlope = 1e-8;
 constexpr double kMinimumStep = 1e-4;
-/// Relative airspeed step of the location derivative of a minimum (fourth order).
-constexpr double kLocationStep = 1e-3;
+/// Relative airspeed step of T_VV, the central difference of the exact T_V at a minimum
+/// (Richardson: truncation (step)^4, rounding eps / step; the smooth piece may allow less).
+constexpr double kCurvatureStep = 1e-3;
 /// A location derivative is printed only when two independent evaluations of it (other airspeed
 /// stencil, other T_V step: independent rounding) agree to this, relative (or to 1e-9 of
 /// |V* / theta|, a normalised 1e-9, for a derivative that is nearly 0).
@@ -611,46 +612,110 @@ class Engine {
     if (m.status != kOk) return m;
     m.v = v;
     m.zeta = L.zeta;
-    // The location derivative -zeta_Vtheta / zeta_VV of a flat minimum loses digits to
-    // rounding in both second derivatives: fourth-order central differences of the analytic
-    // zeta_V and zeta_theta over a wider stencil v +- D, v +- 2D inside the smooth piece
-    // (truncation (D/V)^4, rounding eps / D), the second-order one where the piece is narrow.
-    const double D = 0.5 * smooth_half_width(def_, v, 2 * kLocationStep * v);
-    std::vector<double> offsets{-d, d}, weights{-1 / (2 * d), 1 / (2 * d)};
-    std::vector<RootPoint> roots{minus, plus};
-    if (D > d) {
-      offsets = {-2 * D, -D, D, 2 * D};
-      weights = {1 / (12 * D), -8 / (12 * D), 8 / (12 * D), -1 / (12 * D)};
-      roots.clear();
-      zeta_vv = 0.0;
-      for (std::size_t k = 0; k < offsets.size(); ++k) {
-        const Local at = local(L.root.p + L.dpdv * offsets[k], L.root.z, v + offsets[k]);
-        if (repeated(at.root)) return with_status(kRepeated);
-        if (!at.root.converged || at.on_edge) return with_status(kNotLocated);
-        zeta_vv += weights[k] * at.zeta_v;
-        roots.push_back(at.root);
-      }
+    location_derivatives(L.root, v, m);
+    return m;
+  }
+
+  // ---- the location of an interior minimum: second derivatives of the root
+
+  /// The rational form at v with its exact airspeed derivative (forward mode, roots.hpp).
+  static RationalForm exact_form(const AeroelasticModel& m, const std::optional<NeutralSubspace>& neutral,
+                                 double v) {
+    return rational_form(m.modal_system_derivative(v, 1.0, {1.0, 0.0}, false), neutral, v, 1.0);
+  }
+
+  /// T, T_p, T_pp, T_V and T_Vp of an exact form at p. With c_j = 1 / (p - lambda_j):
+  ///   T_V  = p^2 M' + p C' + K' - sum_j (Q_j' c_j + Q_j lambda_j' c_j^2)   (evaluate_derivative)
+  ///   T_Vp = 2 p M' + C' + sum_j (Q_j' c_j^2 + 2 Q_j lambda_j' c_j^3).
+  struct FormJet {
+    MatrixXcd T, Tp, Tpp, TV, TVp;
+  };
+  static FormJet form_jet(const RationalForm& f, Cplx p) {
+    FormJet j;
+    f.evaluate(p, j.T, j.Tp, j.Tpp);
+    f.evaluate_derivative(p, j.TV);
+    const FormDerivative& d = *f.derivative;
+    j.TVp = (2.0 * p) * d.M.cast<Cplx>() + d.C.cast<Cplx>();
+    for (std::size_t k = 0; k < f.poles.size(); ++k) {
+      const Cplx c = 1.0 / (p - f.poles[k]);
+      j.TVp += (c * c) * d.Q[k].cast<Cplx>() + (2.0 * c * c * c * d.poles[k]) * f.Q[k].cast<Cplx>();
     }
-    if (!(zeta_vv > 0)) return with_status(kNotLocated);
-    // The check of the location derivative: the same formula from the central difference over
-    // v +- c (c a quarter of the stencil's reach, between its points) with half the T_V step, whose
-    // rounding errors are independent of the first's (SENSITIVITIES.md, "Ill-conditioned
-    // locations"); its truncation is (c^2 / 6) zeta_VVVV / zeta_VV, c <= 1.25e-4 V*.
-    const double c = 0.25 * offsets.back();
-    const std::vector<double> check_offsets{-c, c}, check_weights{-1 / (2 * c), 1 / (2 * c)};
-    std::vector<RootPoint> check_roots;
-    double check_vv = 0.0;
-    for (std::size_t k = 0; k < check_offsets.size(); ++k) {
-      const Local at = local(L.root.p + L.dpdv * check_offsets[k], L.root.z, v + check_offsets[k],
-                             0.5 * kTransferStep);
-      if (repeated(at.root)) return with_status(kRepeated);
-      if (!at.root.converged || at.on_edge) return with_status(kNotLocated);
-      check_vv += check_weights[k] * at.zeta_v;
-      check_roots.push_back(at.root);
+    return j;
+  }
+
+  /// zeta = -a / r of p = a + i b (r = |p|): its gradient and Hessian in (a, b), so that along
+  /// any two directions with p_s, p_t and p_st
+  ///   zeta_st = grad . p_st + [p_s]^T H [p_t].
+  struct DampingJet {
+    double ga, gb, haa, hab, hbb;
+    explicit DampingJet(Cplx p) {
+      const double a = p.real(), b = p.imag(), r = std::abs(p), r3 = r * r * r, r5 = r3 * r * r;
+      ga = -b * b / r3;
+      gb = a * b / r3;
+      haa = 3 * a * b * b / r5;
+      hab = b * (b * b - 2 * a * a) / r5;
+      hbb = a / r3 - 3 * a * b * b / r5;
     }
+    double first(Cplx dp) const { return ga * dp.real() + gb * dp.imag(); }
+    double second(Cplx ps, Cplx pt, Cplx pst) const {
+      return first(pst) + haa * ps.real() * pt.real() + hab * (ps.real() * pt.imag() + ps.imag() * pt.real()) +
+             hbb * ps.imag() * pt.imag();
+    }
+  };
+
+  /// The location derivative of the interior minimum of zeta at (r, v) (zeta_V = 0 there):
+  ///   dV*/dtheta = -zeta_Vtheta / zeta_VV,
+  /// with the second derivatives of the root from the bordered system of F(z, p) = [T(p) z;
+  /// z0^H z - 1] = 0 (z0 the root's unit vector), J = [T, T_p z; z0^H, 0]:
+  ///   J [z_s; p_s] = -[T_s z; 0]                                              (s = V, theta)
+  ///   J [z_st; p_st] = -[T_st z + p_t T_sp z + p_s T_tp z + p_s p_t T_pp z
+  ///                      + (T_s + p_s T_p) z_t + (T_t + p_t T_p) z_s; 0],
+  /// T_V and T_Vp exact (forward mode), T_VV the central difference of the exact T_V at fixed p
+  /// over v +- delta inside the smooth piece (Richardson: v +- delta and v +- delta / 2), and
+  /// T_theta, T_thetap, T_Vtheta the parameter's stencil of T, T_p and the exact T_V at v.
+  /// Also the least damping's zeta_theta (envelope theorem). Per stencil into m.
+  void location_derivatives(const RootPoint& r, double v, Minimum& m) const {
+    const Cplx p = r.p;
+    const VectorXcd& z = r.z;
+    const int n = def_modes();
+    const RationalForm base = exact_form(in_.model, neutral_, v);
+    const FormJet J0 = form_jet(base, p);
+    // T_VV: central differences of the exact T_V over v +- delta and v +- delta / 2.
+    const double delta = smooth_half_width(def_, v, kCurvatureStep * v);
+    const auto tv_at = [&](double x) {
+      MatrixXcd TV;
+      exact_form(in_.model, neutral_, x).evaluate_derivative(p, TV);
+      return TV;
+    };
+    const MatrixXcd wide = (tv_at(v + delta) - tv_at(v - delta)) / (2 * delta);
+    const MatrixXcd narrow = (tv_at(v + 0.5 * delta) - tv_at(v - 0.5 * delta)) / delta;
+    const MatrixXcd TVV = (4.0 * narrow - wide) / 3.0;
+    // The bordered Jacobian.
+    MatrixXcd B = MatrixXcd::Zero(n + 1, n + 1);
+    B.topLeftCorner(n, n) = J0.T;
+    B.topRightCorner(n, 1) = J0.Tp * z;
+    B.bottomLeftCorner(1, n) = z.adjoint();
+    const Eigen::PartialPivLU<MatrixXcd> lu(B);
+    const auto solve = [&](const VectorXcd& top) {
+      VectorXcd rhs = VectorXcd::Zero(n + 1);
+      rhs.head(n) = -top;
+      return lu.solve(rhs).eval();
+    };
+    const VectorXcd xV = solve(J0.TV * z);
+    const VectorXcd zV = xV.head(n);
+    const Cplx pV = xV(n);
+    const VectorXcd common = J0.TV * zV + pV * (J0.Tp * zV);  // (T_V + p_V T_p) z_V
+    const auto curvature = [&](const MatrixXcd& tvv) {
+      const VectorXcd top = tvv * z + 2.0 * pV * (J0.TVp * z) + pV * pV * (J0.Tpp * z) + 2.0 * common;
+      return solve(top)(n);
+    };
+    const DampingJet zeta(p);
+    const double zeta_vv = zeta.second(pV, pV, curvature(TVV));
+    const double check_vv = zeta.second(pV, pV, curvature(wide));
+    const bool curved = delta > 0 && zeta_vv > 0 && check_vv > 0;
+
     for (const auto& s : stencils_) {
-      bool ok = s.error.empty() && in_piece(s, v);
-      for (const double o : offsets) ok = ok && in_piece(s, v + o);
+      const bool ok = s.error.empty() && in_piece(s, v);
       m.statuses.push_back(ok ? kOk : kGridLine);
       if (!ok) {
         m.value.push_back(kNan);
@@ -658,19 +723,44 @@ class Engine {
         m.location_statuses.push_back(kGridLine);
         continue;
       }
-      m.value.push_back(zeta_theta(s, L.root, v));
-      double zeta_vt = 0.0, check_vt = 0.0;
-      for (std::size_t k = 0; k < offsets.size(); ++k) zeta_vt += weights[k] * zeta_theta(s, roots[k], v + offsets[k]);
-      for (std::size_t k = 0; k < check_offsets.size(); ++k)
-        check_vt += check_weights[k] * zeta_theta(s, check_roots[k], v + check_offsets[k]);
-      const double location = -zeta_vt / zeta_vv, check = -check_vt / check_vv;
+      MatrixXcd Tt = MatrixXcd::Zero(n, n), Ttp = Tt, TVt = Tt;
+      for (std::size_t k = 0; k < s.models.size(); ++k) {
+        const double w = s.parameter->stencil[k].weight;
+        const bool own = s.models[k] == &in_.model;
+        const FormJet Jk = own ? J0 : [&] {
+          FormJet j;
+          const RationalForm f = exact_form(*s.models[k], s.neutral[k], v);
+          f.evaluate(p, j.T, j.Tp);
+          f.evaluate_derivative(p, j.TV);
+          return j;
+        }();
+        Tt += w * Jk.T;
+        Ttp += w * Jk.Tp;
+        TVt += w * Jk.TV;
+      }
+      const VectorXcd xt = solve(Tt * z);
+      const VectorXcd zt = xt.head(n);
+      const Cplx pt = xt(n);
+      const VectorXcd top = TVt * z + pt * (J0.TVp * z) + pV * (Ttp * z) + pV * pt * (J0.Tpp * z) +
+                            J0.TV * zt + pV * (J0.Tp * zt) + Tt * zV + pt * (J0.Tp * zV);
+      const double zeta_vt = zeta.second(pV, pt, solve(top)(n));
+      m.value.push_back(zeta.first(pt));
+      if (!curved) {
+        m.location.push_back(kNan);
+        m.location_statuses.push_back(kIllConditioned);
+        continue;
+      }
+      const double location = -zeta_vt / zeta_vv, check = -zeta_vt / check_vv;
       const double theta = s.parameter->value != 0 ? std::abs(s.parameter->value) : 1.0;
       const bool agree = std::abs(location - check) <=
                          std::max(kLocationAgreement * std::abs(location), 1e-9 * v / theta);
+      if (std::getenv("CCFLUTTER_LOCATION_DEBUG"))
+        fmt::print(stderr, "location {} v {:.12g} delta {:.3g} pV {} zeta_vv {:.10g} check {:.10g} zeta_vt {:.10g} -> {:.10g} ({:.2e})\n",
+                   s.parameter->key, v, delta, std::abs(pV), zeta_vv, check_vv, zeta_vt, location,
+                   std::abs(location - check) / std::abs(location));
       m.location.push_back(agree ? location : kNan);
       m.location_statuses.push_back(agree ? kOk : kIllConditioned);
     }
-    return m;
   }
 
   /// A minimum at the first or last airspeed: its location stays there.

@@ -369,14 +369,16 @@ TEST_CASE("a parameter at a bound gets a forward stencil", "[sensitivity]") {
 // engine's value. A diagnostic, not run by default: build/test_stability "[.location_steps]".
 TEST_CASE("location of the baseline 1T minimum: the reference against its step", "[.location_steps]") {
   const auto tree = config_tree("baseline");
-  for (const std::string key : {"wing.EI", "fuselage.pitch_inertia", "wing.root_offset", "wing.sweep"}) {
+  for (const std::string key : {"wing.EI", "wing.GJ", "fuselage.pitch_inertia", "wing.root_offset", "wing.sweep",
+                                 "wing.blowing.cmu_mach2"}) {
     const double theta = *study::find_path(tree, key)->as_number();
     const auto rows = rows_of(analyse_at(tree, key, theta), key);
     std::size_t i = 0;
     while (i < rows.size() && !(rows[i].quantity == "least_damping_velocity" && rows[i].mode == "1T")) ++i;
     REQUIRE(i < rows.size());
     fmt::print("{}: engine {:.10g} ({}) at {:.15g}\n", key, rows[i].derivative, rows[i].status, rows[i].quantity_value);
-    for (const double rel : {1e-3, 3e-3, 1e-2, 3e-2}) {
+    const bool blowing = key == "wing.blowing.cmu_mach2";  // moves the C_mu grid line: small steps
+    for (const double rel : blowing ? std::vector<double>{1e-5, 3e-5, 1e-4} : std::vector<double>{1e-3, 3e-3, 1e-2, 3e-2}) {
       const double H = rel * (theta != 0 ? std::abs(theta) : 10.0);
       double y[4];
       int k = 0;
