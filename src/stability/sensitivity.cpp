@@ -142,7 +142,14 @@ GridLine grid_line_between(const CaseDefinition& c, double a, double b) {
 /// The airspeed in [a, b] where lookup `line` of `c` meets its grid value (bisection to
 /// rounding: lookups are monotone in airspeed); NaN when [a, b] does not bracket it.
 double on_grid_line(const CaseDefinition& c, const GridLine& line, double a, double b) {
-  const auto f = [&](double v) { return lookups(c, v).values[static_cast<std::size_t>(line.index)] - line.value; };
+  // The one lookup of `line` (lookups' index: 0 the normal Mach number, i > 0 C_mu of strip i - 1).
+  const bool section = c.support == structure::Support::Section;
+  const double cos_sweep = std::cos(section ? 0.0 : c.wing.sweep);
+  const auto f = [&](double v) {
+    const double mach = v * cos_sweep / c.flight.speed_of_sound;  // as lookups()
+    const double x = line.index == 0 ? mach : aero::blowing_cmu(c.blowing, mach, line.index - 1, c.wing.elements);
+    return x - line.value;
+  };
   double fa = f(a);
   if ((fa < 0) == (f(b) < 0)) return std::nan("");
   for (int it = 0; it < 200 && b - a > 1e-15 * std::abs(b); ++it) {
@@ -176,9 +183,67 @@ double smooth_half_width(const CaseDefinition& c, double v, double wanted) {
 
 // ------------------------------------------------------------------ modes moved with the parameter
 
-std::vector<std::shared_ptr<const StructuralCase>> stencil_structures(
+namespace sensitivity_detail {
+
+/// Nelson's bordered systems of a structure's elastic modes: for mode i with (K - l M) phi = 0,
+/// phi^T M phi = 1, the change of the mode along a parameter solves
+///   [K - l M, -M phi; -phi^T M, 0] [phi'; l'] = [-(K' - l M') phi; phi^T M' phi / 2].
+/// The matrix depends on the structure only: factorized once per mode (on first use) and shared
+/// by every parameter of the case.
+class NelsonModes {
+ public:
+  explicit NelsonModes(const StructuralCase& base) : base_(base), lu_(base.basis.shapes.cols()) {}
+
+  /// [phi'; l'] of elastic mode i for dK, dM; throws NumericalError where the system is singular.
+  VectorXd solve(int i, const Eigen::SparseMatrix<double>& dK, const Eigen::SparseMatrix<double>& dM,
+                 const std::string& key) {
+    const VectorXd phi = base_.basis.shapes.col(i);
+    const double lambda = phi.dot(base_.model.stiffness * phi);
+    auto& lu = lu_[static_cast<std::size_t>(i)];
+    if (!lu) factorize(i, phi, lambda);
+    if (lu->info() != Eigen::Success)
+      throw NumericalError(fmt::format("mode {} is repeated: no derivative of the modes in {}",
+                                       base_.basis.modes[i].label, key));
+    const int dofs = base_.model.free_dofs();
+    VectorXd rhs(dofs + 1);
+    rhs.head(dofs) = -(dK * phi - lambda * (dM * phi));
+    rhs(dofs) = 0.5 * phi.dot(dM * phi);
+    return lu->solve(rhs);
+  }
+
+ private:
+  using LU = Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>>;
+  void factorize(int i, const VectorXd& phi, double lambda) {
+    const auto& K = base_.model.stiffness;
+    const auto& M = base_.model.mass;
+    const int dofs = base_.model.free_dofs();
+    const VectorXd m_phi = M * phi;
+    std::vector<Eigen::Triplet<double>> entries;
+    const Eigen::SparseMatrix<double> shifted = K - lambda * M;
+    entries.reserve(static_cast<std::size_t>(shifted.nonZeros() + 2 * dofs));
+    for (int col = 0; col < shifted.outerSize(); ++col)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(shifted, col); it; ++it)
+        entries.emplace_back(static_cast<int>(it.row()), static_cast<int>(it.col()), it.value());
+    for (int j = 0; j < dofs; ++j)
+      if (m_phi(j) != 0.0) {
+        entries.emplace_back(j, dofs, -m_phi(j));
+        entries.emplace_back(dofs, j, -m_phi(j));
+      }
+    Eigen::SparseMatrix<double> bordered(dofs + 1, dofs + 1);
+    bordered.setFromTriplets(entries.begin(), entries.end());
+    auto& lu = lu_[static_cast<std::size_t>(i)];
+    lu = std::make_unique<LU>();
+    lu->analyzePattern(bordered);
+    lu->factorize(bordered);
+  }
+
+  const StructuralCase& base_;
+  std::vector<std::unique_ptr<LU>> lu_;
+};
+
+std::vector<std::shared_ptr<const StructuralCase>> moved_structures(
     const CaseDefinition& definition, const std::shared_ptr<const StructuralCase>& base,
-    const SensitivityParameter& parameter) {
+    const SensitivityParameter& parameter, NelsonModes& nelson) {
   const auto& stencil = parameter.stencil;
   std::vector<std::shared_ptr<const StructuralCase>> out(stencil.size());
   const std::string key = structural_key(definition);
@@ -188,6 +253,7 @@ std::vector<std::shared_ptr<const StructuralCase>> stencil_structures(
   if (std::none_of(moved.begin(), moved.end(), [](bool b) { return b; })) return out;
 
   std::vector<structure::StructuralModel> models;
+  models.reserve(stencil.size());
   for (std::size_t k = 0; k < stencil.size(); ++k)
     models.push_back(moved[k] ? build_structural_model(*stencil[k].definition) : base->model);
   const int dofs = base->model.free_dofs();
@@ -201,40 +267,12 @@ std::vector<std::shared_ptr<const StructuralCase>> stencil_structures(
     dK += stencil[k].weight * models[k].stiffness;
     dM += stencil[k].weight * models[k].mass;
   }
-  // Nelson: for each elastic mode (K - l M) phi = 0, phi^T M phi = 1,
-  //   [K - l M, -M phi; -phi^T M, 0] [phi'; l'] = [-(K' - l M') phi; phi^T M' phi / 2].
   const auto& basis = base->basis;
-  const auto& K = base->model.stiffness;
-  const auto& M = base->model.mass;
   const int n = static_cast<int>(basis.shapes.cols()), rigid = basis.rigid_modes;
   MatrixXd dshapes = MatrixXd::Zero(dofs, n);
   VectorXd dlambda = VectorXd::Zero(n);
-  Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
   for (int i = rigid; i < n; ++i) {
-    const VectorXd phi = basis.shapes.col(i);
-    const double lambda = phi.dot(K * phi);
-    const VectorXd m_phi = M * phi;
-    std::vector<Eigen::Triplet<double>> entries;
-    const Eigen::SparseMatrix<double> shifted = K - lambda * M;
-    for (int col = 0; col < shifted.outerSize(); ++col)
-      for (Eigen::SparseMatrix<double>::InnerIterator it(shifted, col); it; ++it)
-        entries.emplace_back(static_cast<int>(it.row()), static_cast<int>(it.col()), it.value());
-    for (int j = 0; j < dofs; ++j)
-      if (m_phi(j) != 0.0) {
-        entries.emplace_back(j, dofs, -m_phi(j));
-        entries.emplace_back(dofs, j, -m_phi(j));
-      }
-    Eigen::SparseMatrix<double> bordered(dofs + 1, dofs + 1);
-    bordered.setFromTriplets(entries.begin(), entries.end());
-    if (i == rigid) lu.analyzePattern(bordered);
-    lu.factorize(bordered);
-    if (lu.info() != Eigen::Success)
-      throw NumericalError(fmt::format("mode {} is repeated: no derivative of the modes in {}",
-                                       basis.modes[i].label, parameter.key));
-    VectorXd rhs(dofs + 1);
-    rhs.head(dofs) = -(dK * phi - lambda * (dM * phi));
-    rhs(dofs) = 0.5 * phi.dot(dM * phi);
-    const VectorXd solution = lu.solve(rhs);
+    const VectorXd solution = nelson.solve(i, dK, dM, parameter.key);
     dshapes.col(i) = solution.head(dofs);
     dlambda(i) = solution(dofs);
   }
@@ -255,6 +293,15 @@ std::vector<std::shared_ptr<const StructuralCase>> stencil_structures(
     out[k] = std::move(c);
   }
   return out;
+}
+
+}  // namespace sensitivity_detail
+
+std::vector<std::shared_ptr<const StructuralCase>> stencil_structures(
+    const CaseDefinition& definition, const std::shared_ptr<const StructuralCase>& base,
+    const SensitivityParameter& parameter) {
+  sensitivity_detail::NelsonModes nelson(*base);
+  return sensitivity_detail::moved_structures(definition, base, parameter, nelson);
 }
 
 // ------------------------------------------------------------------ the events
@@ -321,7 +368,7 @@ struct Local {
 class Engine {
  public:
   explicit Engine(const SensitivityInputs& in)
-      : in_(in), def_(in.model.definition()), neutral_(neutral_subspace(in.model)) {
+      : in_(in), def_(in.model.definition()), neutral_(neutral_subspace(in.model)), nelson_(*in.structure) {
     for (const auto& p : def_.sensitivities) stencils_.push_back(make_stencil(p));
   }
 
@@ -332,11 +379,11 @@ class Engine {
   }
 
  private:
-  Stencil make_stencil(const SensitivityParameter& p) const {
+  Stencil make_stencil(const SensitivityParameter& p) {
     Stencil s;
     s.parameter = &p;
     try {
-      const auto structures = stencil_structures(def_, in_.structure, p);
+      const auto structures = moved_structures(def_, in_.structure, p, nelson_);
       for (std::size_t k = 0; k < p.stencil.size(); ++k) {
         const auto& pt = p.stencil[k];
         const CaseDefinition& d = pt.definition ? *pt.definition : def_;
@@ -754,10 +801,6 @@ class Engine {
       const double theta = s.parameter->value != 0 ? std::abs(s.parameter->value) : 1.0;
       const bool agree = std::abs(location - check) <=
                          std::max(kLocationAgreement * std::abs(location), 1e-9 * v / theta);
-      if (std::getenv("CCFLUTTER_LOCATION_DEBUG"))
-        fmt::print(stderr, "location {} v {:.12g} delta {:.3g} pV {} zeta_vv {:.10g} check {:.10g} zeta_vt {:.10g} -> {:.10g} ({:.2e})\n",
-                   s.parameter->key, v, delta, std::abs(pV), zeta_vv, check_vv, zeta_vt, location,
-                   std::abs(location - check) / std::abs(location));
       m.location.push_back(agree ? location : kNan);
       m.location_statuses.push_back(agree ? kOk : kIllConditioned);
     }
@@ -895,6 +938,7 @@ class Engine {
   const SensitivityInputs& in_;
   const CaseDefinition& def_;
   std::optional<NeutralSubspace> neutral_;
+  NelsonModes nelson_;  ///< the structure's bordered mode systems, shared by the parameters
   std::vector<Stencil> stencils_;
   std::vector<Sensitivity> rows_;
 };

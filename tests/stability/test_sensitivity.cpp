@@ -254,8 +254,8 @@ void report(const std::vector<Agreement>& all) {
 /// |y / theta| where that is larger.
 ///
 /// The location of an interior minimum, -zeta_Vtheta / zeta_VV, is a ratio of two second
-/// derivatives of a damping curve that is flat there; the engine prints it only when two
-/// independent evaluations agree to 1e-5 (else `ill_conditioned`, no number), so every location
+/// derivatives of a damping curve that is flat there (analytic second derivatives of the root;
+/// `ill_conditioned`, no number, where its curvature cannot be formed to 1e-5): every location
 /// row it prints is held to the same 1e-5.
 void check_agreement(const std::vector<Agreement>& all) {
   for (const auto& a : all) {
@@ -293,15 +293,38 @@ TEST_CASE("baseline aircraft, high blowing: every derivative equals finite diffe
       INFO(s.parameter << " -> " << s.quantity);
       CHECK(s.status == "ok");
     }
-  // A location the engine cannot give to 5 digits is marked, with no number (the flat 1T
-  // minimum, docs/SENSITIVITIES.md); only locations carry that status.
-  for (const auto& s : r.sensitivities)
-    if (s.status == "ill_conditioned") {
-      INFO(s.parameter << " -> " << s.quantity << " (" << s.mode << ")");
-      CHECK(s.quantity == "least_damping_velocity");
-      CHECK(std::isnan(s.derivative));
-      CHECK(std::isnan(s.normalised));
+  // The flat interior 1T minimum (docs/SENSITIVITIES.md, "Locations of interior minima"): its
+  // location has a number for every parameter (the analytic second derivatives of the root), and
+  // check_agreement held those of EI, GJ, pitch inertia and root offset to 1e-5 relative.
+  int located = 0;
+  for (const auto& s : r.sensitivities) {
+    INFO(s.parameter << " -> " << s.quantity << " (" << s.mode << ")");
+    CHECK(s.status != "ill_conditioned");
+    if (s.quantity == "least_damping_velocity" && s.mode == "1T") {
+      CHECK(s.status == "ok");
+      ++located;
     }
+  }
+  CHECK(located == static_cast<int>(keys.size()));
+  // The sweep's (normalised NaN at sweep 0, and below the 1e-4 of check_agreement per degree)
+  // against whole analyses with the step at which their reference is stable (0.1 deg): 1e-5.
+  const auto tree = config_tree("baseline");
+  const auto location = [](const stability::CaseResult& c) {
+    for (const auto& s : c.sensitivities)
+      if (s.quantity == "least_damping_velocity" && s.mode == "1T") return s;
+    FAIL("no 1T location row");
+    return Sensitivity{};
+  };
+  const double H = 0.1;
+  double y[4];
+  int k = 0;
+  for (const double o : {-2 * H, -H, H, 2 * H}) y[k++] = location(analyse_at(tree, "wing.sweep", o)).quantity_value;
+  const double reference = (8 * (y[2] - y[1]) - (y[3] - y[0])) / (12 * H);
+  double sweep = std::nan("");
+  for (const auto& s : r.sensitivities)
+    if (s.parameter == "wing.sweep" && s.quantity == "least_damping_velocity" && s.mode == "1T") sweep = s.derivative;
+  INFO("1T location per deg of sweep: analytic " << sweep << ", whole analyses " << reference << " (H 0.1 deg)");
+  CHECK(std::abs(sweep - reference) <= 1e-5 * std::abs(reference));
   // Every derivative kind is checked: crossings, least damping and where, required damping.
   for (const char* q : {"flutter_recovery", "flutter_onset", "divergence_recovery", "least_damping",
                         "least_damping_velocity", "required_structural_damping"})
@@ -384,6 +407,30 @@ TEST_CASE("location of the baseline 1T minimum: the reference against its step",
       int k = 0;
       for (const double o : {-2 * H, -H, H, 2 * H}) y[k++] = rows_of(analyse_at(tree, key, theta + o), key)[i].quantity_value;
       fmt::print("  H {:.3g}: 4th-order difference {:.10g}\n", H, (8 * (y[2] - y[1]) - (y[3] - y[0])) / (12 * H));
+    }
+    if (!blowing) continue;
+    // The blowing level moves the C_mu grid line 0.014 ft/s from the minimum by 0.5 V dtheta/theta,
+    // so the step stays below 1.9e-4 theta, and V* itself is resolved to ~3e-13 ft/s: the slope of
+    // a least-squares line through 21 analyses on theta +- 1.5e-4 theta averages that noise.
+    const double H = 1.5e-4 * theta;
+    double sxy = 0, sxx = 0, mean = 0;
+    std::vector<double> ys;
+    for (int j = -10; j <= 10; ++j) ys.push_back(rows_of(analyse_at(tree, key, theta + H * j / 10), key)[i].quantity_value);
+    for (const double yj : ys) mean += yj / 21;
+    for (int j = -10; j <= 10; ++j) {
+      sxy += (H * j / 10) * (ys[static_cast<std::size_t>(j + 10)] - mean);
+      sxx += (H * j / 10) * (H * j / 10);
+    }
+    fmt::print("  least squares over +-{:.3g} (21 analyses): {:.10g}\n", H, sxy / sxx);
+    std::size_t v = 0;
+    while (v < rows.size() && !(rows[v].quantity == "least_damping" && rows[v].mode == "1T")) ++v;
+    fmt::print("  1T least damping: engine {:.10g}\n", rows[v].derivative);
+    for (const double rel : {1e-6, 1e-5, 1e-4, 1.5e-4}) {
+      const double h = rel * theta;
+      double z[4];
+      int k = 0;
+      for (const double o : {-2 * h, -h, h, 2 * h}) z[k++] = rows_of(analyse_at(tree, key, theta + o), key)[v].quantity_value;
+      fmt::print("  H {:.3g}: 4th-order difference {:.10g}\n", h, (8 * (z[2] - z[1]) - (z[3] - z[0])) / (12 * h));
     }
   }
 }
