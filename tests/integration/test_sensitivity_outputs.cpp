@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <fstream>
 #include <regex>
 #include <sstream>
 
@@ -23,7 +24,7 @@ std::string without_header(const std::string& summary) { return summary.substr(s
 
 }  // namespace
 
-TEST_CASE("a case rerun from the cache reads back its sensitivities, rows without a derivative show no number",
+TEST_CASE("a case rerun from the cache reads back its sensitivities",
           "[integration][sensitivity][cache]") {
   const auto dir = temp_dir("sensitivity_cache");
   const std::string config = "configs/baseline_sensitivities.yaml";
@@ -53,21 +54,56 @@ TEST_CASE("a case rerun from the cache reads back its sensitivities, rows withou
   CHECK(table_a.out.size() > 1000);
   CHECK(table_a.out == table_b.out);
 
-  // Stored: NaN with its status in HDF5, null in --json, "-" in the text, for every status that
-  // has no number (the interior 1T minimum's location: ill_conditioned, docs/SENSITIVITIES.md).
+  // Every row of the baseline has its number (the interior 1T minimum's location too,
+  // docs/SENSITIVITIES.md): finite exactly where the status carries one.
   const auto file = ccflutter::io::read_result_file(cached);
   REQUIRE(file.cases.size() == 1);
-  int without = 0;
   for (const auto& s : file.cases[0].result.sensitivities) {
     INFO(s.parameter << " -> " << s.quantity << " (" << s.mode << "): " << s.status);
-    const bool number = s.status == "ok" || s.status == "sweep_end" || s.status == "real_root";
-    CHECK(std::isfinite(s.derivative) == number);
-    if (!number) ++without;
+    CHECK((s.status == "ok" || s.status == "sweep_end" || s.status == "real_root"));
+    CHECK(std::isfinite(s.derivative));
   }
-  CHECK(without > 0);
-  for (const auto& row : json_b["cases"][0]["sensitivities"])
-    if (row["status"] == "ill_conditioned") CHECK(row["derivative"].is_null());
-  const std::regex ill(R"(least_damping_velocity +[0-9.]+ +\S+ \[[^\]]*\] +- +- +ill_conditioned)");
-  CHECK(std::regex_search(text_b.out, ill));
+}
+
+TEST_CASE("rows without a derivative are NaN in HDF5, null in --json and '-' in the summary, also when cached",
+          "[integration][sensitivity][cache]") {
+  // The typical section with omega_h = omega_theta and the CG on the elastic axis: a repeated
+  // structural frequency, so the modes of the perturbed structures cannot be formed and every
+  // row of section.omega_h is `failed` (tests/stability/test_sensitivity.cpp, status failed).
+  const auto dir = temp_dir("sensitivity_failed");
+  const std::string config = (dir / "repeated.yaml").string();
+  std::ofstream(config) << "units: SI\nmodel: section\n"
+                           "flight: {density: 1.225, velocity: {start: 20, stop: 300, num: 57}}\n"
+                           "section: {semichord: 1.0, elastic_axis: -0.2, cg_offset: 0.0, r2: 0.24,\n"
+                           "          mass_ratio: 20, omega_h: 100, omega_theta: 100}\n"
+                           "aero: {model: wagner}\n"
+                           "analysis: {sensitivities: [section.omega_h]}\n";
+  const std::string cache = (dir / "cache").string();
+  const std::string computed = (dir / "computed.h5").string(), cached = (dir / "cached.h5").string();
+  for (const auto& out : {computed, cached}) {
+    const auto r = run_cli("run '" + config + "' -q --cache '" + cache + "' -o '" + out + "'");
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+  }
+  const auto text_a = run_cli("summary '" + computed + "'"), text_b = run_cli("summary '" + cached + "'");
+  REQUIRE(text_b.exit_code == 0);
+  CHECK(without_header(text_a.out) == without_header(text_b.out));
+  const std::regex failed(R"(least_damping_velocity +[0-9.]+ +section\.omega_h \[rad/s\] +- +- +failed)");
+  CHECK(std::regex_search(text_b.out, failed));
   CHECK(text_b.out.find("nan ") == std::string::npos);
+  const auto json = nlohmann::json::parse(run_cli("summary --json '" + cached + "'").out);
+  const auto& rows = json["cases"][0]["sensitivities"];
+  REQUIRE(rows.size() == 7);  // divergence onset, and 3 quantities of each of the two modes
+  for (const auto& row : rows) {
+    CHECK(row["status"] == "failed");
+    CHECK(row["derivative"].is_null());
+    CHECK(row["normalised"].is_null());
+  }
+  const auto file = ccflutter::io::read_result_file(cached);
+  REQUIRE(file.cases.size() == 1);
+  for (const auto& s : file.cases[0].result.sensitivities) {
+    CHECK(s.status == "failed");
+    CHECK(std::isnan(s.derivative));
+    CHECK(std::isnan(s.normalised));
+  }
 }
