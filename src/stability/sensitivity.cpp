@@ -330,8 +330,10 @@ constexpr double kCrossingCheck = 1e-6;
 constexpr double kTangencySlope = 1e-8;
 constexpr double kMinimumStep = 1e-4;
 /// Relative airspeed step of T_VV, the central difference of the exact T_V at a minimum
-/// (Richardson: truncation (step)^4, rounding eps / step; the smooth piece may allow less).
-constexpr double kCurvatureStep = 1e-3;
+/// (Richardson: truncation (step)^4, rounding eps / step; the smooth piece may allow less). Small
+/// enough that the plain central difference, the check of the Richardson value, has a truncation
+/// (step^2 / 6 of the airspeed scale of T_VV) far below kLocationAgreement.
+constexpr double kCurvatureStep = 1e-4;
 /// A location derivative is printed only when two independent evaluations of it (other airspeed
 /// stencil, other T_V step: independent rounding) agree to this, relative (or to 1e-9 of
 /// |V* / theta|, a normalised 1e-9, for a derivative that is nearly 0).

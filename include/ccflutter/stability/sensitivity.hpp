@@ -14,10 +14,12 @@
 //   least damping       dzeta*/dtheta = zeta_theta at the refined minimum        (envelope theorem)
 //   its location        dV*/dtheta = -zeta_Vtheta / zeta_VV
 //   divergence speed    dV_d/dtheta = -(w^T X_theta x) / (w^T X_V x), X the zero-root matrix
-// zeta_V from T_V (a central difference in airspeed at fixed p); the second derivatives from
-// central differences of zeta and zeta_theta along the airspeed inside one smooth piece of the
-// aerodynamic data. Repeated or coalescing roots, tangencies and table grid lines are reported by
-// the row's status, never as a number.
+// zeta_V from the exact T_V (forward mode, roots.hpp); the second derivatives zeta_VV and
+// zeta_Vtheta from the second derivatives of the root (a bordered solve for the eigenvector
+// derivatives on the n x n form, T_Vp exact, T_VV a difference of the exact T_V at fixed p inside
+// one smooth piece of the aerodynamic data, T_Vtheta the parameter's stencil of the exact T_V).
+// Repeated or coalescing roots, tangencies and table grid lines are reported by the row's status,
+// never as a number.
 
 #include <complex>
 #include <functional>
