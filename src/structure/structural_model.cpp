@@ -22,10 +22,37 @@ namespace {
 
 using Triplets = std::vector<Eigen::Triplet<double>>;
 
-void scatter(Triplets& out, const ElementMatrix& m, int first_dof) {
+/// The root condition q_full = T q_free row by row (paper Eq. 8, MODEL §1): full DOF i >= 3 is
+/// free DOF rigid + i - 3; the root node's w, w', phi (i < 3) are combinations of the rigid
+/// (w0, theta0) of an aircraft, and clamped (no free DOF) on a cantilever.
+struct RootCondition {
+  int rigid = 0;
+  double offset = 0.0, sin_sweep = 0.0, cos_sweep = 1.0;
+
+  /// Calls f(free DOF, T(i, free DOF)) for every entry of row i of T, in ascending column order.
+  template <class F>
+  void row(int i, F&& f) const {
+    if (i >= 3) return f(rigid + i - 3, 1.0);
+    if (rigid == 0) return;
+    if (i == 0) {  // w_root = w0 - y_w theta0
+      f(0, 1.0);
+      f(1, -offset);
+    } else {       // w'_root = -theta0 sin(sweep), phi_root = theta0 cos(sweep)
+      f(1, i == 1 ? -sin_sweep : cos_sweep);
+    }
+  }
+};
+
+/// Adds T^T m T of an element matrix on full DOFs first_dof.. to the free-DOF triplets (the
+/// triple product T^T K T of the assembled matrix, entry by entry: setFromTriplets sums them).
+void scatter(Triplets& out, const ElementMatrix& m, int first_dof, const RootCondition& root) {
   for (int i = 0; i < 6; ++i)
-    for (int j = 0; j < 6; ++j)
-      if (m(i, j) != 0.0) out.emplace_back(first_dof + i, first_dof + j, m(i, j));
+    for (int j = 0; j < 6; ++j) {
+      if (m(i, j) == 0.0) continue;
+      root.row(first_dof + i, [&](int a, double ta) {
+        root.row(first_dof + j, [&](int b, double tb) { out.emplace_back(a, b, ta * m(i, j) * tb); });
+      });
+    }
 }
 
 Eigen::SparseMatrix<double> from_triplets(int n, const Triplets& t) {
@@ -35,7 +62,8 @@ Eigen::SparseMatrix<double> from_triplets(int n, const Triplets& t) {
 }
 
 /// Point mass: the store CG moves by w - d phi; its own inertia adds I_p phi'^2 / 2.
-void add_point_mass(Triplets& out, const PointMass& p, double length, int elements) {
+void add_point_mass(Triplets& out, const PointMass& p, double length, int elements,
+                    const RootCondition& root) {
   const double l = length / elements;
   int e = std::min(elements - 1, static_cast<int>(std::floor(p.station / l)));
   e = std::max(e, 0);
@@ -44,7 +72,7 @@ void add_point_mass(Triplets& out, const PointMass& p, double length, int elemen
   const ElementMatrix m = p.mass * nw.transpose() * nw -
                           p.mass * p.offset * (nw.transpose() * nphi + nphi.transpose() * nw) +
                           (p.inertia + p.mass * p.offset * p.offset) * nphi.transpose() * nphi;
-  scatter(out, m, 3 * e);
+  scatter(out, m, 3 * e, root);
 }
 
 /// T for the root condition: cantilever (root clamped) or aircraft (paper Eq. 8, MODEL §1).
@@ -79,23 +107,27 @@ StructuralModel build_wing_model(const WingProperties& w, Support support,
                             w.mass_per_length * w.cg_offset * 0.5 * w.chord, w.EI, w.GJ};
   const BeamElementMatrices em = beam_element(l, section);
 
-  Triplets tm, tb, tt;
-  for (int e = 0; e < ne; ++e) {
-    scatter(tm, em.mass, 3 * e);
-    scatter(tb, em.stiffness_bending, 3 * e);
-    scatter(tt, em.stiffness_torsion, 3 * e);
-  }
-  for (const auto& p : w.point_masses) add_point_mass(tm, p, w.semispan, ne);
-
   StructuralModel m;
   m.support = support;
   m.full_dofs = full;
   m.rigid_dofs = support == Support::Aircraft ? 2 : 0;
   m.to_full = root_transformation(w, support, nodes);
-  const Eigen::SparseMatrix<double> T = m.to_full, Tt = T.transpose();
-  m.mass = Tt * from_triplets(full, tm) * T;
-  m.stiffness_bending = Tt * from_triplets(full, tb) * T;
-  m.stiffness_torsion = Tt * from_triplets(full, tt) * T;
+  // Assembled directly on the free DOFs (T^T K T element by element, no sparse triple product).
+  const RootCondition root{m.rigid_dofs, w.root_offset, std::sin(w.sweep), std::cos(w.sweep)};
+  const int nf = m.rigid_dofs + full - 3;
+  Triplets tm, tb, tt;
+  tm.reserve(static_cast<std::size_t>(36 * ne + 36 * w.point_masses.size()));
+  tb.reserve(static_cast<std::size_t>(36 * ne));
+  tt.reserve(static_cast<std::size_t>(36 * ne));
+  for (int e = 0; e < ne; ++e) {
+    scatter(tm, em.mass, 3 * e, root);
+    scatter(tb, em.stiffness_bending, 3 * e, root);
+    scatter(tt, em.stiffness_torsion, 3 * e, root);
+  }
+  for (const auto& p : w.point_masses) add_point_mass(tm, p, w.semispan, ne, root);
+  m.mass = from_triplets(nf, tm);
+  m.stiffness_bending = from_triplets(nf, tb);
+  m.stiffness_torsion = from_triplets(nf, tt);
   if (support == Support::Aircraft) {
     // Half fuselage at O (MODEL §1): m_f/2 on w0, I_f/2 on theta0.
     m.mass.coeffRef(0, 0) += 0.5 * fuselage->mass;

@@ -725,10 +725,9 @@ stability::SensitivityParameter sensitivity_parameter(const Value& tree, const s
   p.units = parameter_units(key, c.units);
   p.value = theta;
   const double scale = theta != 0 ? std::abs(theta) : 1.0;
-  const auto stencil = [&](double h) {
+  const auto stencil = [&](double h, std::shared_ptr<const stability::CaseDefinition> plus) {
     p.step = h;
     p.stencil.clear();
-    std::shared_ptr<const stability::CaseDefinition> plus = case_at(tree, key, theta + h, cache);
     try {
       auto minus = case_at(tree, key, theta - h, cache);
       const double up = (theta + h) - theta, down = (theta - h) - theta;  // as represented
@@ -743,13 +742,14 @@ stability::SensitivityParameter sensitivity_parameter(const Value& tree, const s
       p.stencil.push_back({o2, w2, plus2});
     }
   };
-  stencil(kAeroStep * scale);
-  const std::string structure = stability::structural_key(c);
-  for (const auto& pt : p.stencil)
-    if (pt.definition && stability::structural_key(*pt.definition) != structure) {
-      stencil(kStructuralStep * scale);
-      break;
-    }
+  // The step follows from theta + h alone (whether the parameter changes the structure): one
+  // parse at the aerodynamic step decides, and is the stencil's first point when it stays.
+  auto plus = case_at(tree, key, theta + kAeroStep * scale, cache);
+  const bool structural = stability::structural_key(*plus) != stability::structural_key(c);
+  if (structural)
+    stencil(kStructuralStep * scale, case_at(tree, key, theta + kStructuralStep * scale, cache));
+  else
+    stencil(kAeroStep * scale, std::move(plus));
   return p;
 }
 
