@@ -194,9 +194,9 @@ class NelsonModes {
  public:
   explicit NelsonModes(const StructuralCase& base) : base_(base), lu_(base.basis.shapes.cols()) {}
 
-  /// [phi'; l'] of elastic mode i for dK, dM; throws NumericalError where the system is singular.
-  VectorXd solve(int i, const Eigen::SparseMatrix<double>& dK, const Eigen::SparseMatrix<double>& dM,
-                 const std::string& key) {
+  /// [phi'; l'] of elastic mode i for dK phi, dM phi (K' phi_i and M' phi_i); throws
+  /// NumericalError where the system is singular.
+  VectorXd solve(int i, const VectorXd& dK_phi, const VectorXd& dM_phi, const std::string& key) {
     const VectorXd phi = base_.basis.shapes.col(i);
     const double lambda = phi.dot(base_.model.stiffness * phi);
     auto& lu = lu_[static_cast<std::size_t>(i)];
@@ -206,8 +206,8 @@ class NelsonModes {
                                        base_.basis.modes[i].label, key));
     const int dofs = base_.model.free_dofs();
     VectorXd rhs(dofs + 1);
-    rhs.head(dofs) = -(dK * phi - lambda * (dM * phi));
-    rhs(dofs) = 0.5 * phi.dot(dM * phi);
+    rhs.head(dofs) = -(dK_phi - lambda * dM_phi);
+    rhs(dofs) = 0.5 * phi.dot(dM_phi);
     return lu->solve(rhs);
   }
 
@@ -261,18 +261,19 @@ std::vector<std::shared_ptr<const StructuralCase>> moved_structures(
     if (m.free_dofs() != dofs || m.full_dofs != base->model.full_dofs)
       throw Error(fmt::format("{} changes the number of structural DOFs", parameter.key));
 
-  // dK/dtheta, dM/dtheta over the stencil (the assembled matrices, no eigen solve).
-  Eigen::SparseMatrix<double> dK(dofs, dofs), dM(dofs, dofs);
-  for (std::size_t k = 0; k < stencil.size(); ++k) {
-    dK += stencil[k].weight * models[k].stiffness;
-    dM += stencil[k].weight * models[k].mass;
-  }
+  // dK/dtheta Phi, dM/dtheta Phi over the stencil (the assembled matrices times the modes: all
+  // Nelson's systems need of K' and M').
   const auto& basis = base->basis;
   const int n = static_cast<int>(basis.shapes.cols()), rigid = basis.rigid_modes;
+  MatrixXd dK_phi = MatrixXd::Zero(dofs, n), dM_phi = MatrixXd::Zero(dofs, n);
+  for (std::size_t k = 0; k < stencil.size(); ++k) {
+    dK_phi.noalias() += stencil[k].weight * (models[k].stiffness * basis.shapes);
+    dM_phi.noalias() += stencil[k].weight * (models[k].mass * basis.shapes);
+  }
   MatrixXd dshapes = MatrixXd::Zero(dofs, n);
   VectorXd dlambda = VectorXd::Zero(n);
   for (int i = rigid; i < n; ++i) {
-    const VectorXd solution = nelson.solve(i, dK, dM, parameter.key);
+    const VectorXd solution = nelson.solve(i, dK_phi.col(i), dM_phi.col(i), parameter.key);
     dshapes.col(i) = solution.head(dofs);
     dlambda(i) = solution(dofs);
   }
@@ -843,9 +844,13 @@ class Engine {
     // One-sided slopes: a corner minimum has zeta falling before the line and rising after.
     const double e = 1e-6 * vk;
     const auto zeta_at = [&](double v) { return damping_ratio(root_at(v, r.p, r.z).p); };
-    const double before = zeta_at(vk - e) - zeta_at(vk - 2 * e), after = zeta_at(vk + 2 * e) - zeta_at(vk + e);
-    if (!(before < 0 && after > 0) || !same_aero_piece(def_, vk - 2 * e, vk - e) ||
-        !same_aero_piece(def_, vk + e, vk + 2 * e))
+    // The secants over [vk - e, vk] and [vk, vk + e]: zeta is continuous at the line and smooth on
+    // either side of it (each side one piece up to 1e-9 vk of the line, which on_grid_line
+    // locates to rounding).
+    const double here = damping_ratio(r.p), inner = 1e-3 * e;
+    const double before = here - zeta_at(vk - e), after = zeta_at(vk + e) - here;
+    if (!(before < 0 && after > 0) || !same_aero_piece(def_, vk - e, vk - inner) ||
+        !same_aero_piece(def_, vk + inner, vk + e))
       return with_status(kNotLocated);
     Minimum m;
     m.v = vk;

@@ -556,9 +556,9 @@ TEST_CASE("status tangency: a damping threshold that touches the minimum of a mo
 TEST_CASE("status not_located: a corner minimum whose one-sided slopes cannot be formed", "[sensitivity]") {
   // The lift slope of a table falls from 2 pi to 1 up to Mach 0.2 and rises after: the plunge
   // mode's damping has a corner minimum on that grid line (200 m/s at a = 1000 m/s). The engine
-  // confirms a corner from the one-sided slopes over 1e-6 and 2e-6 of V on either side, each inside
-  // one piece of the data. A second grid line 1.5e-6 of V above the first leaves no such piece
-  // after the corner: the minimum is `not_located`. With the single line it is `ok`.
+  // confirms a corner from the one-sided secants over 1e-6 of V on either side, each inside one
+  // piece of the data. A second grid line 0.5e-6 of V above the first leaves no such piece after
+  // the corner: the minimum is `not_located`. With the single line it is `ok`.
   const auto run = [](const std::string& mach, const std::string& lift, const std::string& moment) {
     // One file per table (the input cache keys tables by path).
     const std::string table = (std::filesystem::temp_directory_path() /
@@ -583,7 +583,7 @@ TEST_CASE("status not_located: a corner minimum whose one-sided slopes cannot be
   CHECK(corner->status == "ok");
   CHECK(std::isfinite(corner->derivative));
 
-  const auto two = run("[0.04, 0.2, 0.2000003, 0.35]",
+  const auto two = run("[0.04, 0.2, 0.2000001, 0.35]",
                        "[[6.2832, 6.2832], [1.0, 1.0], [1.0, 1.0], [6.2832, 6.2832]]",
                        "[[0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [0.0, 0.0]]");
   REQUIRE(two.status == stability::CaseStatus::Ok);
