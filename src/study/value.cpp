@@ -54,12 +54,40 @@ Value Value::map(SourceLocation loc) {
   return v;
 }
 
+namespace {
+
+/// YAML 1.2 core schema float, decimal form: [-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?
+/// (by hand: a std::regex match cost a fifth of parsing a config).
+bool is_decimal(const std::string& t) {
+  std::size_t i = 0;
+  const auto digits = [&] {
+    const std::size_t from = i;
+    while (i < t.size() && t[i] >= '0' && t[i] <= '9') ++i;
+    return i - from;
+  };
+  if (i < t.size() && (t[i] == '-' || t[i] == '+')) ++i;
+  const std::size_t integer = digits();
+  if (i < t.size() && t[i] == '.') {
+    ++i;
+    if (digits() == 0 && integer == 0) return false;
+  } else if (integer == 0) {
+    return false;
+  }
+  if (i < t.size() && (t[i] == 'e' || t[i] == 'E')) {
+    ++i;
+    if (i < t.size() && (t[i] == '-' || t[i] == '+')) ++i;
+    if (digits() == 0) return false;
+  }
+  return i == t.size();
+}
+
+}  // namespace
+
 std::optional<double> Value::as_number() const {
   if (kind_ != Kind::Scalar || quoted_) return std::nullopt;
-  static const std::regex decimal(R"([-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?)");
   static const std::regex infinity(R"([-+]?\.(inf|Inf|INF))");
   static const std::regex nan(R"(\.(nan|NaN|NAN))");
-  if (std::regex_match(text_, decimal)) return std::strtod(text_.c_str(), nullptr);
+  if (is_decimal(text_)) return std::strtod(text_.c_str(), nullptr);
   if (std::regex_match(text_, infinity))
     return text_[0] == '-' ? -HUGE_VAL : HUGE_VAL;
   if (std::regex_match(text_, nan)) return std::nan("");
