@@ -1078,33 +1078,29 @@ std::shared_ptr<const aero::AirfoilTable> InputCache::airfoil_table(const std::s
       if (const auto t = tables_.find(hash); t != tables_.end()) return t->second;
     }
   }
-  try {
-    text = read_input_text(path);
-  } catch (const InputError& e) {
-    diag.append(e.diagnostics());
-    return nullptr;
-  }
-  hash = sha256_hex(text);
-  {
+  // Reads the YAML and records the hash of its text (false: unreadable, the problem in diag).
+  const auto read_and_hash = [&] {
+    try {
+      text = read_input_text(path);
+    } catch (const InputError& e) {
+      diag.append(e.diagnostics());
+      return false;
+    }
+    hash = sha256_hex(text);
     std::lock_guard<std::mutex> lock(mutex_);
     hashes_[path] = hash;
+    return true;
+  };
+  if (!read_and_hash()) return nullptr;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
     if (const auto t = tables_.find(hash); t != tables_.end()) return t->second;
   }
   const std::string folder = table_cache_folder();
   bool overwritten = false;
   std::shared_ptr<const aero::AirfoilTable> table = cached_table(folder, hash, text, overwritten);
-  if (!table && overwritten) {
-    // a damaged or foreign cache file: the YAML again, and the hash of what is parsed
-    try {
-      text = read_input_text(path);
-    } catch (const InputError& e) {
-      diag.append(e.diagnostics());
-      return nullptr;
-    }
-    hash = sha256_hex(text);
-    std::lock_guard<std::mutex> lock(mutex_);
-    hashes_[path] = hash;
-  }
+  // a damaged or foreign cache file: the YAML again, and the hash of what is parsed
+  if (!table && overwritten && !read_and_hash()) return nullptr;
   if (!table) {
     try {
       Diagnostics local;
