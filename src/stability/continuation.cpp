@@ -190,7 +190,7 @@ std::optional<TrackState> Continuation::correct(const TrackState& predicted,
     bool ok = false;
     if (pr.kind() == RootKind::Oscillatory) {
       ++counts_.newton_solves;
-      const NewtonRoot r = newton_root(form, pr.p, pr.z, {false, max_move, 12, scale});
+      const NewtonRoot r = newton_root(form, pr.p, pr.z, {false, max_move, 12, scale, slopes});
       if (r.converged() && !is_real_root(r.p, scale) &&
           r.p.imag() > 1e-6 * (std::abs(r.p) + scale)) {
         out.root = TrackedRoot::single(r.p, r.z, r.residual);
@@ -201,8 +201,8 @@ std::optional<TrackState> Continuation::correct(const TrackState& predicted,
       counts_.newton_solves += 2;
       const double apart = pr.p.real() - pr.partner.real();
       const double move = std::min(max_move, 0.5 * apart);
-      const NewtonRoot r1 = newton_root(form, pr.p, pr.z, {true, move, 12, scale});
-      const NewtonRoot r2 = newton_root(form, pr.partner, pr.partner_z, {true, move, 12, scale});
+      const NewtonRoot r1 = newton_root(form, pr.p, pr.z, {true, move, 12, scale, slopes});
+      const NewtonRoot r2 = newton_root(form, pr.partner, pr.partner_z, {true, move, 12, scale, slopes});
       if (r1.converged() && r2.converged() &&
           std::abs(r1.p.real() - r2.p.real()) > 0.25 * apart) {
         const bool swap = r2.p.real() > r1.p.real();
@@ -215,7 +215,7 @@ std::optional<TrackState> Continuation::correct(const TrackState& predicted,
       }
     } else {
       ++counts_.newton_solves;
-      const NewtonRoot r = newton_root(form, pr.p, pr.z, {true, max_move, 12, scale});
+      const NewtonRoot r = newton_root(form, pr.p, pr.z, {true, max_move, 12, scale, slopes});
       if (r.converged()) {
         out.root = TrackedRoot::single(r.p, r.z, r.residual);
         out.newton[0] = r;
@@ -274,7 +274,7 @@ TrackState Continuation::eigen_step(const TrackState& from, const TrackState* be
   for (auto& r : s.roots) {
     const auto polish = [&](Complex& p, VectorXcd& z, Complex& dp) {
       const NewtonRoot n = newton_root(form, p, z,
-                                       {p.imag() == 0.0, 1e-6 * (std::abs(p) + scale), 8, scale});
+                                       {p.imag() == 0.0, 1e-6 * (std::abs(p) + scale), 8, scale, slopes});
       ++counts_.newton_solves;
       if (!n.converged()) {
         dp = kUnbounded;

@@ -513,66 +513,80 @@ namespace {
 constexpr double kStepTolerance = 1e-13;
 constexpr double kResidualTolerance = 1e-14;
 
+/// a b without the library's complex multiplication (no NaN recovery branch: the caller checks
+/// the results for finiteness).
+inline Complex mul(Complex a, Complex b) {
+  return {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()};
+}
+
+/// One complex number as a vector of two doubles (re, im): a product with a real scalar is one
+/// vector multiply (GCC and Clang vector extensions; 16 bytes, SSE2 on x86-64).
+using Pair = double __attribute__((vector_size(16)));
+struct PairBox {  // a Pair as a class type (for std::vector)
+  Pair v;
+};
+
 /// T(p) and T'(p) of a form as sums of its real matrices M, C, K, Q_1, ..., Q_J with the complex
-/// coefficients p^2, p, 1, -1/(p - lambda_j) (derivatives 2p, 1, 0, 1/(p - lambda_j)^2), summed
-/// in separate real and imaginary parts (loops the compiler vectorises; no complex temporaries).
+/// coefficients p^2, p, 1, -1/(p - lambda_j) (derivatives 2p, 1, 0, 1/(p - lambda_j)^2). Entry by
+/// entry, the sum over the terms accumulates in registers (two Pairs: T and T'), the terms added
+/// in the order M, C, K, Q_1, ...; the form's matrices are read in place (nothing copied).
 class StackedForm {
  public:
   explicit StackedForm(const RationalForm& f)
-      : n_(f.modes()), size_(n_ * n_), poles_(f.poles), terms_(3 + f.poles.size()) {
-    stack_.resize(size_ * terms_);
-    const auto put = [&](std::size_t k, const MatrixXd& m) {
-      std::copy(m.data(), m.data() + size_, stack_.begin() + static_cast<std::ptrdiff_t>(k * size_));
-    };
-    put(0, f.M);
-    put(1, f.C);
-    put(2, f.K);
-    for (std::size_t j = 0; j < poles_.size(); ++j) put(3 + j, f.Q[j]);
-    sums_.resize(4 * size_);
+      : f_(f), size_(static_cast<Eigen::Index>(f.modes()) * f.modes()), terms_(3 + f.poles.size()) {
+    if (terms_ > kInline) {
+      heap_matrices_.resize(terms_);
+      heap_coefficients_.resize(2 * terms_);
+    }
+    const double** m = matrices();
+    m[0] = f.M.data();
+    m[1] = f.C.data();
+    m[2] = f.K.data();
+    for (std::size_t j = 0; j < f.poles.size(); ++j) m[3 + j] = f.Q[j].data();
   }
 
-  template <class Mat>
-  void evaluate(Complex p, Mat& T, Mat& dT) {
-    std::fill(sums_.begin(), sums_.end(), 0.0);
-    double* tr = sums_.data();
-    double* ti = tr + size_;
-    double* dr = ti + size_;
-    double* di = dr + size_;
-    for (std::size_t k = 0; k < terms_; ++k) {
-      Complex c, dc;
-      if (k == 0) c = p * p, dc = 2.0 * p;
-      else if (k == 1) c = p, dc = 1.0;
-      else if (k == 2) c = 1.0, dc = 0.0;
-      else {
-        const Complex q = inverse(p - poles_[k - 3]);
-        c = -q;
-        dc = q * q;
-      }
-      const double a = c.real(), b = c.imag(), da = dc.real(), db = dc.imag();
-      const double* m = stack_.data() + k * size_;
-      for (std::size_t e = 0; e < size_; ++e) {
-        tr[e] += a * m[e];
-        ti[e] += b * m[e];
-        dr[e] += da * m[e];
-        di[e] += db * m[e];
-      }
+  /// T(p) into t and T'(p) into dt (n x n, column-major, contiguous).
+  void evaluate(Complex p, Complex* t, Complex* dt) {
+    Pair* c = coefficients();  // c[2k]: coefficient of term k in T, c[2k + 1]: in T'
+    const Complex p2 = p * p;
+    c[0] = Pair{p2.real(), p2.imag()};
+    c[1] = Pair{2.0 * p.real(), 2.0 * p.imag()};
+    c[2] = Pair{p.real(), p.imag()};
+    c[3] = Pair{1.0, 0.0};
+    c[4] = Pair{1.0, 0.0};
+    c[5] = Pair{0.0, 0.0};
+    for (std::size_t j = 0; j < f_.poles.size(); ++j) {
+      const Complex q = inverse(p - f_.poles[j]), q2 = mul(q, q);
+      c[2 * (3 + j)] = Pair{-q.real(), -q.imag()};
+      c[2 * (3 + j) + 1] = Pair{q2.real(), q2.imag()};
     }
-    T.resize(n_, n_);
-    dT.resize(n_, n_);
-    for (int k = 0; k < n_; ++k)
-      for (int i = 0; i < n_; ++i) {
-        const std::size_t e = static_cast<std::size_t>(i) + static_cast<std::size_t>(n_) * k;
-        T(i, k) = Complex(tr[e], ti[e]);
-        dT(i, k) = Complex(dr[e], di[e]);
+    const double* const* m = matrices();
+    for (Eigen::Index e = 0; e < size_; ++e) {
+      Pair te{0.0, 0.0}, de{0.0, 0.0};
+      for (std::size_t k = 0; k < terms_; ++k) {
+        const double x = m[k][e];
+        te += c[2 * k] * x;
+        de += c[2 * k + 1] * x;
       }
+      t[e] = Complex(te[0], te[1]);
+      dt[e] = Complex(de[0], de[1]);
+    }
   }
 
  private:
-  int n_;
-  std::size_t size_;
-  std::vector<double> poles_;
+  static constexpr std::size_t kInline = 24;  ///< terms held without allocation (21 poles)
+  const double** matrices() { return heap_matrices_.empty() ? inline_matrices_ : heap_matrices_.data(); }
+  Pair* coefficients() {
+    return heap_coefficients_.empty() ? inline_coefficients_ : &heap_coefficients_.front().v;
+  }
+
+  const RationalForm& f_;
+  Eigen::Index size_;
   std::size_t terms_;
-  std::vector<double> stack_, sums_;
+  const double* inline_matrices_[kInline];
+  Pair inline_coefficients_[2 * kInline];
+  std::vector<const double*> heap_matrices_;
+  std::vector<PairBox> heap_coefficients_;
 };
 
 /// LU factors with partial pivoting of a small complex matrix, pivots chosen by |a|^2 (the
@@ -596,9 +610,9 @@ class SmallLU {
       const Complex pivot_inverse = std::conj(lu_(k, k)) / std::norm(lu_(k, k));
       inverse_diagonal_(k) = pivot_inverse;
       for (Eigen::Index i = k + 1; i < n; ++i) {
-        const Complex l = lu_(i, k) * pivot_inverse;
+        const Complex l = mul(lu_(i, k), pivot_inverse);
         lu_(i, k) = l;
-        for (Eigen::Index j = k + 1; j < n; ++j) lu_(i, j) -= l * lu_(k, j);
+        for (Eigen::Index j = k + 1; j < n; ++j) lu_(i, j) -= mul(l, lu_(k, j));
       }
     }
   }
@@ -609,29 +623,29 @@ class SmallLU {
     Vec x(n);
     for (Eigen::Index i = 0; i < n; ++i) {
       Complex v = b(perm_(i));
-      for (Eigen::Index j = 0; j < i; ++j) v -= lu_(i, j) * x(j);
+      for (Eigen::Index j = 0; j < i; ++j) v -= mul(lu_(i, j), x(j));
       x(i) = v;
     }
     for (Eigen::Index i = n - 1; i >= 0; --i) {
       Complex v = x(i);
-      for (Eigen::Index j = i + 1; j < n; ++j) v -= lu_(i, j) * x(j);
-      x(i) = v * inverse_diagonal_(i);
+      for (Eigen::Index j = i + 1; j < n; ++j) v -= mul(lu_(i, j), x(j));
+      x(i) = mul(v, inverse_diagonal_(i));
     }
     return x;
   }
 
-  /// x with A^H x = b (P A = L U, so A^H = U^H L^H P).
-  Vec solve_adjoint(const Vec& b) const {
+  /// x with A^H x = e_last (P A = L U, so A^H = U^H L^H P).
+  Vec solve_adjoint_last() const {
     const Eigen::Index n = lu_.rows();
     Vec w(n);
-    for (Eigen::Index i = 0; i < n; ++i) {  // U^H w = b
-      Complex v = b(i);
-      for (Eigen::Index j = 0; j < i; ++j) v -= std::conj(lu_(j, i)) * w(j);
-      w(i) = v * std::conj(inverse_diagonal_(i));
+    for (Eigen::Index i = 0; i < n; ++i) {  // U^H w = e_n
+      Complex v = i == n - 1 ? Complex(1.0) : Complex(0.0);
+      for (Eigen::Index j = 0; j < i; ++j) v -= mul(std::conj(lu_(j, i)), w(j));
+      w(i) = mul(v, std::conj(inverse_diagonal_(i)));
     }
     for (Eigen::Index i = n - 1; i >= 0; --i) {  // L^H v = w (unit diagonal)
       Complex v = w(i);
-      for (Eigen::Index j = i + 1; j < n; ++j) v -= std::conj(lu_(j, i)) * w(j);
+      for (Eigen::Index j = i + 1; j < n; ++j) v -= mul(std::conj(lu_(j, i)), w(j));
       w(i) = v;
     }
     Vec x(n);
@@ -648,12 +662,10 @@ class SmallLU {
 /// Newton with matrices of at most MaxN modes on the stack (no heap traffic in the hot path).
 template <int MaxN>
 NewtonRoot newton(const RationalForm& form, Complex p0, const VectorXcd& z0, const NewtonOptions& o) {
+  constexpr int MaxBig = MaxN == Eigen::Dynamic ? Eigen::Dynamic : MaxN + 1;
   using Mat = Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic, 0, MaxN, MaxN>;
-  using Big = Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic, 0,
-                            MaxN == Eigen::Dynamic ? Eigen::Dynamic : MaxN + 1,
-                            MaxN == Eigen::Dynamic ? Eigen::Dynamic : MaxN + 1>;
-  using Vec = Eigen::Matrix<Complex, Eigen::Dynamic, 1, 0,
-                            MaxN == Eigen::Dynamic ? Eigen::Dynamic : MaxN + 1, 1>;
+  using Big = Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic, 0, MaxBig, MaxBig>;
+  using Vec = Eigen::Matrix<Complex, Eigen::Dynamic, 1, 0, MaxBig, 1>;
   const int n = form.modes();
   NewtonRoot r;
   r.p = o.real ? Complex(p0.real(), 0.0) : p0;
@@ -665,49 +677,70 @@ NewtonRoot newton(const RationalForm& form, Complex p0, const VectorXcd& z0, con
   }
   StackedForm stacked(form);
   Vec z = z0 / z0_norm;
-  r.z = z;
   const Vec w = z;  // normalisation w^H z = 1
   Mat T(n, n), dT(n, n);
   Big J(n + 1, n + 1);
-  Vec rhs(n + 1);
+  Vec rhs(n + 1), Tz(n), dTz(n);
+  const auto unit_z = [&](double norm) { r.z = z.head(n) / norm; };
   bool small_step = false;
   for (int it = 0;; ++it) {
-    stacked.evaluate(r.p, T, dT);
-    const Vec Tz = T * z;
-    const double t_norm = T.norm(), z_norm = z.norm();
-    r.residual = t_norm * z_norm > 0 ? Tz.norm() / (t_norm * z_norm) : 0.0;
+    stacked.evaluate(r.p, T.data(), dT.data());
+    J.topLeftCorner(n, n) = T;
+    // T z, T' z and ||T||_F in one pass over the columns.
+    Tz.setZero();
+    dTz.setZero();
+    double t_norm2 = 0.0, z_norm2 = 0.0;
+    for (int k = 0; k < n; ++k) {
+      const Complex zk = z(k);
+      z_norm2 += std::norm(zk);
+      for (int i = 0; i < n; ++i) {
+        const Complex tik = T(i, k);
+        t_norm2 += std::norm(tik);
+        Tz(i) += mul(tik, zk);
+        dTz(i) += mul(dT(i, k), zk);
+      }
+    }
+    const double t_norm = std::sqrt(t_norm2), z_norm = std::sqrt(z_norm2);
+    double tz_norm2 = 0.0;
+    for (int i = 0; i < n; ++i) tz_norm2 += std::norm(Tz(i));
+    r.residual = t_norm * z_norm > 0 ? std::sqrt(tz_norm2) / (t_norm * z_norm) : 0.0;
     if (!std::isfinite(r.residual) || !std::isfinite(t_norm)) {
       r.status = Convergence::NotFinite;
-      r.z = z / z_norm;
+      unit_z(z_norm);
       return r;
     }
-    J.topLeftCorner(n, n) = T;
-    J.topRightCorner(n, 1) = dT * z;
-    J.bottomLeftCorner(1, n) = w.adjoint();
+    const bool converged = small_step || r.residual <= kResidualTolerance;
+    if (converged && !o.left_vector) {
+      r.status = Convergence::Converged;
+      unit_z(z_norm);
+      break;
+    }
+    if (!converged && it >= o.max_iterations) {
+      r.status = Convergence::MaxIterations;
+      unit_z(z_norm);
+      return r;
+    }
+    for (int i = 0; i < n; ++i) {
+      J(i, n) = dTz(i);
+      J(n, i) = std::conj(w(i));
+    }
     J(n, n) = 0.0;
     const SmallLU<Big, Vec> lu(J);
-    if (small_step || r.residual <= kResidualTolerance) {
-      // Converged: the left vector from the adjoint bordered system J^H [y; mu] = e_n+1
+    if (converged) {
+      // The left vector from the adjoint bordered system J^H [y; mu] = e_n+1
       // (T^H y = 0 and (T' z)^H y = 1 at a root).
-      Vec e = Vec::Zero(n + 1);
-      e(n) = 1.0;
-      const Vec ym = lu.solve_adjoint(e);
-      r.z = z / z_norm;
+      const Vec ym = lu.solve_adjoint_last();
+      unit_z(z_norm);
       r.y = ym.head(n) * z_norm;  // keeps y^H T' z = 1 for the unit z
       r.status = ym.allFinite() ? Convergence::Converged : Convergence::NotFinite;
       break;
-    }
-    if (it >= o.max_iterations) {
-      r.status = Convergence::MaxIterations;
-      r.z = z / z_norm;
-      return r;
     }
     rhs.head(n) = -Tz;
     rhs(n) = 1.0 - w.dot(z);
     const Vec step = lu.solve(rhs);
     if (!step.allFinite()) {
       r.status = Convergence::NotFinite;
-      r.z = z / z_norm;
+      unit_z(z_norm);
       return r;
     }
     z += step.head(n);
@@ -717,11 +750,12 @@ NewtonRoot newton(const RationalForm& form, Complex p0, const VectorXcd& z0, con
     r.iterations = it + 1;
     if (!std::isfinite(std::abs(r.p))) {
       r.status = Convergence::NotFinite;
+      unit_z(z.norm());
       return r;
     }
     if (std::abs(r.p - p0) > o.max_move) {
       r.status = Convergence::Failed;
-      r.z = z / z.norm();
+      unit_z(z.norm());
       return r;
     }
     small_step = std::abs(dp) <= kStepTolerance * std::max(std::abs(r.p), o.scale);
@@ -770,21 +804,53 @@ Complex root_derivative(const RationalForm& form, const RationalForm& shifted, d
 
 namespace {
 
-template <class Mat>
-Complex analytic_derivative_with(const RationalForm& form, const NewtonRoot& root) {
-  Mat Tt;
-  form.evaluate_derivative(root.p, Tt);
-  const VectorXcd Ttz = Tt * root.z;
-  Complex dp = -root.y.dot(Ttz);  // -y^H (T_t z)
-  if (root.p.imag() == 0.0) dp = dp.real();
-  return dp;
-}
+/// y^H A z of real n x n matrices A: sum_e A[e] w[e] over the entries, w = conj(y) z^T.
+class Bilinear {
+ public:
+  Bilinear(const VectorXcd& y, const VectorXcd& z) : size_(y.size() * z.size()) {
+    if (size_ > kInline) heap_.resize(static_cast<std::size_t>(size_));
+    Pair* w = weights();
+    for (Eigen::Index k = 0; k < z.size(); ++k)
+      for (Eigen::Index i = 0; i < y.size(); ++i) {
+        const Complex v = mul(std::conj(y(i)), z(k));
+        w[i + y.size() * k] = Pair{v.real(), v.imag()};
+      }
+  }
+  Complex operator()(const MatrixXd& A) const {
+    const Pair* w = weights();
+    const double* a = A.data();
+    Pair sum{0.0, 0.0};
+    for (Eigen::Index e = 0; e < size_; ++e) sum += w[e] * a[e];
+    return {sum[0], sum[1]};
+  }
+
+ private:
+  static constexpr Eigen::Index kInline = 64;
+  Pair* weights() { return heap_.empty() ? inline_ : &heap_.front().v; }
+  const Pair* weights() const { return heap_.empty() ? inline_ : &heap_.front().v; }
+  Eigen::Index size_;
+  Pair inline_[kInline];
+  std::vector<PairBox> heap_;
+};
 
 }  // namespace
 
 Complex root_derivative(const RationalForm& form, const NewtonRoot& root) {
-  return form.modes() <= 8 ? analytic_derivative_with<SmallMatrix>(form, root)
-                           : analytic_derivative_with<MatrixXcd>(form, root);
+  if (!form.derivative) throw std::logic_error("root_derivative: the form has no derivative");
+  if (root.y.size() != form.modes()) throw std::logic_error("root_derivative: the root has no left vector");
+  const FormDerivative& d = *form.derivative;
+  const Complex p = root.p;
+  const Bilinear yz(root.y, root.z);
+  // y^H T_t z with T_t = p^2 M' + p C' + K' - sum_j [Q_j' c_j + Q_j lambda_j' c_j^2], c_j = 1 / (p - lambda_j)
+  // (RationalForm::evaluate_derivative), one bilinear form per matrix.
+  Complex ytz = mul(p * p, yz(d.M)) + mul(p, yz(d.C)) + yz(d.K);
+  for (std::size_t j = 0; j < form.poles.size(); ++j) {
+    const Complex c = inverse(p - form.poles[j]);
+    ytz -= mul(c, yz(d.Q[j])) + mul(mul(c, c) * d.poles[j], yz(form.Q[j]));
+  }
+  Complex dp = -ytz;
+  if (p.imag() == 0.0) dp = dp.real();
+  return dp;
 }
 
 // ------------------------------------------------------------------ a pair about to form

@@ -129,6 +129,9 @@ struct NewtonOptions {
   double max_move = std::numeric_limits<double>::infinity();  ///< give up beyond |p - p0| [rad/s]
   int max_iterations = 12;
   double scale = 1.0;  ///< [rad/s] floor of |p| in the relative step test (roots near zero)
+  /// Compute the left vector y (NewtonRoot::y, for root_derivative); false leaves y empty and
+  /// saves the last factorisation.
+  bool left_vector = true;
 };
 
 /// One root of T(p) z = 0 found by Newton from (p0, z0).
@@ -136,7 +139,8 @@ struct NewtonRoot {
   Convergence status = Convergence::MaxIterations;
   Complex p;              ///< in the closed upper half plane
   Eigen::VectorXcd z;     ///< right vector, unit norm
-  Eigen::VectorXcd y;     ///< left vector, y^H T'(p) z = 1 (the derivative of p is -y^H dT z)
+  Eigen::VectorXcd y;     ///< left vector, y^H T'(p) z = 1 (the derivative of p is -y^H dT z); empty
+                          ///< when NewtonOptions::left_vector is false
   double residual = 0.0;  ///< rational_residual at (p, z)
   int iterations = 0;
   bool converged() const { return status == Convergence::Converged; }
