@@ -14,6 +14,15 @@ namespace ccflutter::stability {
 using aero::AeroModel;
 using structure::Support;
 
+namespace {
+
+/// The rows of r = [w, w', phi] the strip loads do virtual work on (L dw + M_ea dphi, paper
+/// Eq. 10): the rows of work_selection() that are not zero.
+constexpr int kWorkRows = 2;
+constexpr int kWorkRow[kWorkRows] = {0, 2};
+
+}  // namespace
+
 AeroelasticModel::AeroelasticModel(CaseDefinition definition,
                                    std::shared_ptr<const StructuralCase> structure)
     : definition_(std::move(definition)), structure_(std::move(structure)) {
@@ -26,12 +35,14 @@ AeroelasticModel::AeroelasticModel(CaseDefinition definition,
   if (structure_->model.support == Support::Aircraft)
     rigid_rows_ = structure_->basis.shapes.topRows(2);  // free DOFs 0, 1 are w0, theta0
   // Gamma_ab = sum_e l_e S_e(a,:)^T S_e(b,:): the strip integrals of the modal kinematics, so that
-  // strips with equal aerodynamics assemble in O(1) per airspeed, whatever the mesh.
+  // strips with equal aerodynamics assemble in O(1) per airspeed, whatever the mesh. Only the rows
+  // a of the virtual work (w and phi: the loads do no work on w') are ever weighted.
   const int n = modes();
-  gamma_ = Eigen::MatrixXd::Zero(n * n, 9);
-  for (int a = 0; a < 3; ++a)
+  gamma_ = Eigen::MatrixXd::Zero(n * n, 3 * kWorkRows);
+  for (int ia = 0; ia < kWorkRows; ++ia)
     for (int b = 0; b < 3; ++b) {
-      Eigen::Map<Eigen::MatrixXd> g(gamma_.col(3 * a + b).data(), n, n);
+      Eigen::Map<Eigen::MatrixXd> g(gamma_.col(3 * ia + b).data(), n, n);
+      const int a = kWorkRow[ia];
       for (const auto& st : strips_) g.noalias() += st.weight * st.shape.row(a).transpose() * st.shape.row(b);
     }
 }
@@ -181,11 +192,12 @@ void AeroelasticModel::assemble_uniform(const aero::StripAeroT<S>& a, ModalSyste
   const int n = modes();
   const int poles = static_cast<int>(a.A.rows());
   const Eigen::Matrix<S, 3, 2> sel = work_selection().cast<S>();
-  // Coefficients: Ka, Ca, apparent mass, then per pole the inputs from z and from z'.
-  Matrix P(9, 3 + 2 * poles);
+  // Coefficients: Ka, Ca, apparent mass, then per pole the inputs from z and from z'; of each 3 x 3
+  // coefficient matrix the rows of the virtual work (the w' row of sel is zero).
+  Matrix P(3 * kWorkRows, 3 + 2 * poles);
   const auto put = [&](int column, const Eigen::Matrix<S, 3, 3>& m) {
-    for (int i = 0; i < 3; ++i)
-      for (int k = 0; k < 3; ++k) P(3 * i + k, column) = m(i, k);
+    for (int ia = 0; ia < kWorkRows; ++ia)
+      for (int k = 0; k < 3; ++k) P(3 * ia + k, column) = m(kWorkRow[ia], k);
   };
   put(0, sel * a.Dr);
   put(1, sel * a.Dv);

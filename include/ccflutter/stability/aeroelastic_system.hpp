@@ -108,8 +108,9 @@ class AeroelasticModel {
   std::shared_ptr<const StructuralCase> structure_;
   std::vector<ModalStrip> strips_;
   Eigen::MatrixXd rigid_rows_;  ///< 2 x n: w0 and theta0 of each mode (aircraft)
-  /// Strip integrals of the modal kinematics (w, w', phi): column 3 a + b is Gamma_ab stored
-  /// column-major (n^2 x 9), so that sum_ab P(a,b) Gamma_ab of many P is one matrix product.
+  /// Strip integrals of the modal kinematics (w, w', phi): column 3 i + b is Gamma_ab, a the i-th
+  /// row the loads work on (w, phi), stored column-major (n^2 x 6), so that sum_ab P(a,b) Gamma_ab
+  /// of many P is one matrix product.
   Eigen::MatrixXd gamma_;
 };
 
