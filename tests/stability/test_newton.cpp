@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <stdexcept>
 
 #include "ccflutter/stability/root_locus.hpp"
 #include "ccflutter/stability/roots.hpp"
@@ -139,6 +140,34 @@ TEST_CASE("real Newton keeps p real and the left vector gives the analytic root 
   const Complex slope = root_derivative(form, two_modes(delta), delta, r);
   const Complex analytic = -1.0 / (2.0 * r.p + 0.4 + 2.0 / ((r.p + 3.0) * (r.p + 3.0)));
   CHECK(std::abs(slope - analytic) < 1e-6 * std::abs(analytic));
+}
+
+TEST_CASE("Newton without the left vector finds the same root; the exact slope needs the left vector",
+          "[stability][newton]") {
+  // T(p; t) = two_modes(t): the exact derivative along t is dK/dt = S e_1 e_1^T S^-1.
+  RationalForm form = two_modes();
+  const MatrixXd S = coupling();
+  FormDerivative d;
+  d.M = d.C = MatrixXd::Zero(2, 2);
+  d.K = S.col(0) * S.inverse().row(0);
+  d.poles = {0.0};
+  d.Q = {MatrixXd::Zero(2, 2)};
+  form.derivative = d;
+  const Complex exact = cubic_roots(0.4, 25.0, 2.0)[0];
+  const Complex start = exact + Complex(0.05, -0.02);
+  const NewtonRoot with = newton_root(form, start, column(0), {false, 10.0, 12, 1.0});
+  const NewtonRoot without = newton_root(form, start, column(0), {false, 10.0, 12, 1.0, false});
+  REQUIRE(with.converged());
+  REQUIRE(without.converged());
+  CHECK(without.p == with.p);
+  CHECK(without.iterations == with.iterations);
+  CHECK(without.residual == with.residual);
+  CHECK((without.z - with.z).norm() == 0.0);
+  CHECK(without.y.size() == 0);
+  // The slope from the exact derivative: -1 / f1'(p), as the difference quotient above.
+  const Complex analytic = -1.0 / (2.0 * with.p + 0.4 + 2.0 / ((with.p + 3.0) * (with.p + 3.0)));
+  CHECK(std::abs(root_derivative(form, with) - analytic) < 1e-12 * std::abs(analytic));
+  CHECK_THROWS_AS(root_derivative(form, without), std::logic_error);
 }
 
 TEST_CASE("the pair solver finds both roots near a double real root", "[stability][newton]") {
