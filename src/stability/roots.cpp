@@ -748,17 +748,19 @@ NewtonRoot newton(const RationalForm& form, Complex p0, const VectorXcd& z0, con
     if (o.real) dp = dp.real();
     r.p += dp;
     r.iterations = it + 1;
-    if (!std::isfinite(std::abs(r.p))) {
+    // The tests on |.|^2 (no hypot per iteration).
+    if (!std::isfinite(r.p.real()) || !std::isfinite(r.p.imag())) {
       r.status = Convergence::NotFinite;
       unit_z(z.norm());
       return r;
     }
-    if (std::abs(r.p - p0) > o.max_move) {
+    if (std::norm(r.p - p0) > o.max_move * o.max_move) {
       r.status = Convergence::Failed;
       unit_z(z.norm());
       return r;
     }
-    small_step = std::abs(dp) <= kStepTolerance * std::max(std::abs(r.p), o.scale);
+    const double step_limit = kStepTolerance * std::max(std::sqrt(std::norm(r.p)), o.scale);
+    small_step = std::norm(dp) <= step_limit * step_limit;
   }
   if (r.status != Convergence::Converged) return r;
   if (o.real) r.p = Complex(r.p.real(), 0.0);
