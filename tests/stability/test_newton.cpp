@@ -142,7 +142,7 @@ TEST_CASE("real Newton keeps p real and the left vector gives the analytic root 
   CHECK(std::abs(slope - analytic) < 1e-6 * std::abs(analytic));
 }
 
-TEST_CASE("Newton without the left vector finds the same root; the exact slope needs the left vector",
+TEST_CASE("Newton without the left vector finds the same root, the exact slope needs the left vector",
           "[stability][newton]") {
   // T(p; t) = two_modes(t): the exact derivative along t is dK/dt = S e_1 e_1^T S^-1.
   RationalForm form = two_modes();
