@@ -22,10 +22,30 @@ namespace ccflutter::io::h5 {
 
 namespace {
 
+#if defined(__SANITIZE_ADDRESS__)
+#define CCFLUTTER_LEAK_CHECKED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define CCFLUTTER_LEAK_CHECKED 1
+#endif
+#endif
+
+// Start-up (issue 14): HDF5 shuts itself down at exit (H5close: every free list, type and
+// property class freed, 2 % of a one-case run). Nothing is left open by then (files are written
+// through in-memory images and closed by their handles), so the process just ends. Under
+// AddressSanitizer it still shuts down, for the leak check. Effective before HDF5's first call.
+void skip_shutdown_at_exit() {
+#ifndef CCFLUTTER_LEAK_CHECKED
+  static const bool once = [] { return H5dont_atexit() >= 0; }();
+  (void)once;
+#endif
+}
+
 // HDF5's error stack is per thread in the thread-safe build, and so is its automatic printing.
 void silence_hdf5() {
   thread_local bool silenced = false;
   if (!silenced) {
+    skip_shutdown_at_exit();
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     silenced = true;
   }
@@ -880,7 +900,13 @@ File File::create_in_memory(const std::string& name, std::size_t user_block,
   H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG);
   if (H5Pset_fapl_core(fapl.get(), std::max<std::size_t>(increment, 4096), 0) < 0)
     fail_file(name, "cannot select HDF5's in-memory driver");
-  Handle f(H5Fcreate(name.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()));
+  // Under a name no file can have: H5Fcreate first tries to open the name (to see whether the
+  // file is open already), and the core driver reads an existing file of that name whole into
+  // memory: the previous result file at the output path, every run (issue 14). `name` stays
+  // the one in messages.
+  static std::atomic<unsigned long> created{0};
+  const std::string memory_name = fmt::format("/proc/self/ccflutter-new-image-{}", created++);
+  Handle f(H5Fcreate(memory_name.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()));
   if (!f) fail_file(name, "cannot create HDF5 file in memory");
   return File(std::move(f), name, "/");
 }

@@ -10,8 +10,7 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <openssl/crypto.h>
-#include <openssl/evp.h>
+#include <openssl/sha.h>
 
 #include "ccflutter/core/atmosphere.hpp"
 #include "ccflutter/io/files.hpp"
@@ -41,23 +40,20 @@ void Diagnostics::throw_if_any() const {
 
 namespace {
 
-/// SHA-256 of OpenSSL's default provider, fetched once. Start-up time (issue 14): OpenSSL 3
-/// reads openssl.cnf on first use and EVP_sha256() fetches the algorithm again per digest; a
-/// content hash needs neither the system's configuration nor the repeated fetch.
-const EVP_MD* sha256_algorithm() {
-  static const EVP_MD* const md = [] {
-    OPENSSL_init_crypto(OPENSSL_INIT_NO_LOAD_CONFIG, nullptr);
-    const EVP_MD* fetched = EVP_MD_fetch(nullptr, "SHA256", nullptr);
-    return fetched ? fetched : EVP_sha256();
-  }();
-  return md;
-}
-
+/// SHA-256 by OpenSSL's own SHA256_* functions. Start-up time (issue 14): the EVP interface
+/// loads OpenSSL 3's default provider on first use (EVP_MD_fetch: 1.2 ms, more than hashing the
+/// 387 kB airfoil table); these call the same SHA-NI/AVX2 block code directly. Same digests.
+/// (Deprecated in OpenSSL 3 in favour of EVP; Debian's build keeps them.)
 std::string sha256_of(std::string_view bytes) {
-  unsigned char digest[EVP_MAX_MD_SIZE];
-  unsigned int length = 0;
-  if (EVP_Digest(bytes.data(), bytes.size(), digest, &length, sha256_algorithm(), nullptr) != 1)
-    throw Error("SHA-256 failed");
+  unsigned char digest[SHA256_DIGEST_LENGTH];
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
+  SHA256_CTX ctx;
+  const bool ok = SHA256_Init(&ctx) == 1 && SHA256_Update(&ctx, bytes.data(), bytes.size()) == 1 &&
+                  SHA256_Final(digest, &ctx) == 1;
+#pragma GCC diagnostic pop
+  if (!ok) throw Error("SHA-256 failed");
+  const unsigned int length = SHA256_DIGEST_LENGTH;
   static constexpr char kHex[] = "0123456789abcdef";
   std::string hex(2 * length, '0');
   for (unsigned int i = 0; i < length; ++i) {
@@ -1028,12 +1024,20 @@ std::string table_cache_folder() {
   return "";
 }
 
+/// The cached table of YAML `hash`, read into `bytes` (the YAML text's buffer: its pages are
+/// touched already, and a fresh page costs more than reading into it, issue 14). `bytes` is
+/// left as it was when there is no cache file; otherwise its content is lost.
 std::shared_ptr<const aero::AirfoilTable> cached_table(const std::string& folder,
-                                                       const std::string& hash) {
+                                                       const std::string& hash, std::string& bytes,
+                                                       bool& overwritten) {
+  overwritten = false;
   if (folder.empty()) return nullptr;
   try {
-    const std::string bytes =
-        io::ReadableFile(table_cache_file(folder, hash)).read_all(kMaxTableCacheBytes);
+    const io::ReadableFile file(table_cache_file(folder, hash));
+    if (file.size() > kMaxTableCacheBytes) return nullptr;
+    overwritten = true;
+    bytes.resize(static_cast<std::size_t>(file.size()));
+    file.read_at(0, bytes.data(), bytes.size());
     if (bytes.size() < 128) return nullptr;
     const std::string_view body(bytes.data(), bytes.size() - 128);
     if (std::string_view(bytes).substr(bytes.size() - 128, 64) != hash ||
@@ -1087,7 +1091,20 @@ std::shared_ptr<const aero::AirfoilTable> InputCache::airfoil_table(const std::s
     if (const auto t = tables_.find(hash); t != tables_.end()) return t->second;
   }
   const std::string folder = table_cache_folder();
-  std::shared_ptr<const aero::AirfoilTable> table = cached_table(folder, hash);
+  bool overwritten = false;
+  std::shared_ptr<const aero::AirfoilTable> table = cached_table(folder, hash, text, overwritten);
+  if (!table && overwritten) {
+    // a damaged or foreign cache file: the YAML again, and the hash of what is parsed
+    try {
+      text = read_input_text(path);
+    } catch (const InputError& e) {
+      diag.append(e.diagnostics());
+      return nullptr;
+    }
+    hash = sha256_hex(text);
+    std::lock_guard<std::mutex> lock(mutex_);
+    hashes_[path] = hash;
+  }
   if (!table) {
     try {
       Diagnostics local;
