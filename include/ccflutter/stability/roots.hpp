@@ -147,9 +147,9 @@ struct NewtonRoot {
 };
 
 /// Newton on [T(p) z; z0^H z - 1] = 0 (Ruhe's nonlinear-eigenvalue Newton). Converged when the
-/// step in p is below 1e-13 max(|p|, scale) or the relative residual |T z| / (|T|_F |z|) is at rounding level (1e-14); gives
-/// up (status MaxIterations) after max_iterations or when p moves more than max_move, and reports
-/// NotFinite on overflow.
+/// step in p is below 1e-13 max(|p|, scale) or the relative residual |T z| / (|T|_F |z|) is at
+/// rounding level (1e-14); gives up (status MaxIterations) after max_iterations or when p moves
+/// more than max_move, and reports NotFinite on overflow.
 NewtonRoot newton_root(const RationalForm& form, Complex p0, const Eigen::VectorXcd& z0,
                        const NewtonOptions& options = {});
 
