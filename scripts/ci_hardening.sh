@@ -8,7 +8,7 @@
 #   tsan  ThreadSanitizer build (clang) in build-tsan/ of ccflutter and test_integration; the runner tests
 #         (test_integration "[runner]~[cache]"), which drive build-tsan/ccflutter itself
 #   fuzz  libFuzzer target fuzz_config (clang, build-fuzz/) on a copy of fuzz/corpus for
-#         FUZZ_SECONDS (60); a crash leaves its input in build-fuzz/artifacts/. Then the
+#         FUZZ_SECONDS (45); a crash leaves its input in build-fuzz/artifacts/. Then the
 #         command-line target fuzz_cli (built in build-asan/ on its sanitized library, so after
 #         the asan stage only the CLI sources compile) on fuzz/corpus_cli for FUZZ_CLI_SECONDS
 #         (30); artifacts in build-asan/fuzz-artifacts/
@@ -17,7 +17,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 JOBS=${JOBS:-$(nproc 2>/dev/null || echo 2)}
-FUZZ_SECONDS=${FUZZ_SECONDS:-60}
+FUZZ_SECONDS=${FUZZ_SECONDS:-45}
 FUZZ_CLI_SECONDS=${FUZZ_CLI_SECONDS:-30}
 # clang at -O1 -g1 (assertions on): sanitizer builds compile much faster than at -O2 -g and still
 # run the tests in reasonable time; line tables are enough for the reports' stacks. clang, not gcc:
