@@ -13,6 +13,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <regex>
 #include <string>
@@ -145,14 +146,17 @@ TEST_CASE("a search study answers SIGINT and SIGTERM between and inside its roun
   // cases in progress, the file holds the evaluations done with complete = false.
   const auto dir = temp_dir("robust_search_signals");
   const std::string study = kRepo + "/tests/data/robust/search_cheap.yaml";
-  // a denser airspeed grid: a few seconds in all (0.6 s with 1000 airspeeds once the per-case
-  // cost came down: too short for the later signal), rounds of a fraction of a second
-  const std::string dense = "flight.velocity={start: 80, stop: 1000, num: 5000}";
-  const std::string cache = (dir / "cache").string();
-  int index = 0, cut_short = 0;
+  // a denser airspeed grid: 1.7 s in all on the idle development machine (0.6 s with 1000
+  // airspeeds, 1.0 s with 5000 once the per-case cost came down), rounds of a fraction of a second.
+  // Each run has a cache of its own: a rerun from a shared cache is over in 0.4 s, before the
+  // later signal.
+  const std::string dense = "flight.velocity={start: 80, stop: 1000, num: 10000}";
+  int index = 0;
+  std::map<int, int> cut_short;
   for (const int sig : {SIGINT, SIGTERM}) {
-    for (const double delay : {0.4, 1.2}) {
-      const std::string out = (dir / ("s" + std::to_string(index++) + ".h5")).string();
+    for (const double delay : {0.4, 1.0}) {
+      const std::string out = (dir / ("s" + std::to_string(index) + ".h5")).string();
+      const std::string cache = (dir / ("cache" + std::to_string(index++))).string();
       Launch l;
       l.args = {"run", study, "-j", "2", "--cache", cache, "--set", dense, "-o", out};
       Child child(l);
@@ -160,19 +164,29 @@ TEST_CASE("a search study answers SIGINT and SIGTERM between and inside its roun
       if (!was_running) continue;  // a fast machine finished first
       INFO(r.err);
       CHECK(r.signal == 0);
+      CHECK(temporaries_under(dir).empty());
+      if (r.exit_code == 0) {
+        // The signal landed after the run had finished (file written, last line printed, the
+        // process on its way out): a whole file, no interruption reported. The early signals
+        // below must still cut runs short.
+        CHECK(r.err.find("interrupted by") == std::string::npos);
+        CHECK(ccflutter::io::read_result_file(out).complete);
+        continue;
+      }
       CHECK(r.exit_code == 130);
       CHECK(r.err.find("interrupted by") != std::string::npos);
       if (fs::exists(out)) {
         // A signal during the rounds leaves complete = false and says so; one that arrives while
-        // the last file is written (or after) leaves a whole file that says it is complete.
+        // the last file is written leaves a whole file that says it is complete.
         const bool complete = ccflutter::io::read_result_file(out).complete;
         CHECK(complete == (r.err.find("INTERRUPTED (complete=false)") == std::string::npos));
-        if (!complete) ++cut_short;
+        if (!complete) ++cut_short[sig];
       }
-      CHECK(temporaries_under(dir).empty());
     }
   }
-  CHECK(cut_short > 0);  // the early signals (0.4 s into a 1.5 s search) arrive during the rounds
+  // the early signals (0.4 s into a 1.7 s search) arrive during the rounds, for either signal
+  CHECK(cut_short[SIGINT] > 0);
+  CHECK(cut_short[SIGTERM] > 0);
   fs::remove_all(dir);
 }
 
