@@ -335,9 +335,11 @@ constexpr double kMinimumStep = 1e-4;
 /// enough that the plain central difference, the check of the Richardson value, has a truncation
 /// (step^2 / 6 of the airspeed scale of T_VV) far below kLocationAgreement.
 constexpr double kCurvatureStep = 1e-4;
-/// A location derivative is printed only when two independent evaluations of it (other airspeed
-/// stencil, other T_V step: independent rounding) agree to this, relative (or to 1e-9 of
-/// |V* / theta|, a normalised 1e-9, for a derivative that is nearly 0).
+/// A location derivative is printed only when the locations from the Richardson T_VV and from the
+/// plain central T_VV agree to this, relative (or to 1e-9 of |V* / theta|, a normalised 1e-9, for
+/// a derivative that is nearly 0). This checks the curvature's difference only: zeta_Vtheta is
+/// shared by both (analytic from the stencil's exact forms) and is checked against whole analyses
+/// by the tests ([whole]), not at run time.
 constexpr double kLocationAgreement = 1e-5;
 
 /// Newton in V has converged: the step is at rounding level, or below 1e-8 v and no longer
