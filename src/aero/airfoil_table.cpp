@@ -197,11 +197,15 @@ S bilinear(const AirfoilTable& t, const std::vector<double>& column, std::size_t
   const std::size_t im1 = std::min(p.mach.i + 1, t.mach.size() - 1);
   const std::size_t ic1 = std::min(p.cmu.i + 1, t.cmu.size() - 1);
   const S tm = p.mach.t, tc = p.cmu.t;
-  const S low =
-      (1.0 - tc) * cell(t, column, ia, p.mach.i, p.cmu.i) + tc * cell(t, column, ia, p.mach.i, ic1);
-  const S high =
-      (1.0 - tc) * cell(t, column, ia, im1, p.cmu.i) + tc * cell(t, column, ia, im1, ic1);
-  return (1.0 - tm) * low + tm * high;
+  // In differences of the corner values f_mc: f = f00 + tc dc + tm (dm + tc dmc). A Dual's
+  // derivative is then tc' (dc + tm dmc) + tm' (dm + tc dmc), each difference of neighbouring
+  // data exact or nearly so; the weighted form (1 - tc) f00 + tc f01 would carry the derivative
+  // as a difference of two products of size |f|, losing eps |f| / |f01 - f00| (1e-10 relative
+  // on flat CC data, where a slope changes by 2e-5 across a cell).
+  const double f00 = cell(t, column, ia, p.mach.i, p.cmu.i), f01 = cell(t, column, ia, p.mach.i, ic1);
+  const double f10 = cell(t, column, ia, im1, p.cmu.i), f11 = cell(t, column, ia, im1, ic1);
+  const double dc = f01 - f00, dm = f10 - f00, dmc = (f11 - f10) - dc;
+  return f00 + tc * dc + tm * (dm + tc * dmc);
 }
 
 /// Tensor-product PCHIP: along C_mu on each Mach node of the stencil, then along Mach.

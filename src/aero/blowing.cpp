@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include <fmt/format.h>
 
@@ -99,9 +100,16 @@ double spanwise_factor(const Blowing& blowing, int element, int elements) {
 
 namespace {
 
+/// The level of a schedule with its rate: a Dual seeded with d(level)/dt, or the plain number.
 template <class S>
-S cmu_at(const Blowing& blowing, S mach, int element, int elements) {
-  auto per_mach2 = [&](double cmu_mach2) -> S {
+S seeded(double level, double rate) {
+  if constexpr (std::is_same_v<S, Dual>) return Dual(level, rate);
+  else return level;
+}
+
+template <class S>
+S cmu_at(const Blowing& blowing, S mach, int element, int elements, double level_rate) {
+  auto per_mach2 = [&](S cmu_mach2) -> S {
     if (!(value(mach) > 0.0)) {
       throw Error(fmt::format("blowing: schedule {} needs a normal Mach > 0, got {}",
                               to_string(blowing.schedule), value(mach)));
@@ -113,14 +121,14 @@ S cmu_at(const Blowing& blowing, S mach, int element, int elements) {
     case BlowingSchedule::None:
       return 0.0;
     case BlowingSchedule::ConstantCmu:
-      cmu = blowing.cmu;
+      cmu = seeded<S>(blowing.cmu, level_rate);
       break;
     case BlowingSchedule::ConstantPressureRatio:
-      cmu = per_mach2(blowing.cmu_mach2);
+      cmu = per_mach2(seeded<S>(blowing.cmu_mach2, level_rate));
       break;
     case BlowingSchedule::DuctPressure:
-      cmu = per_mach2(
-          cmu_mach2_from_pressure_ratio(blowing.pressure_ratio, blowing.slot_height_ratio));
+      cmu = per_mach2(S(
+          cmu_mach2_from_pressure_ratio(blowing.pressure_ratio, blowing.slot_height_ratio)));
       break;
   }
   return cmu * spanwise_factor(blowing, element, elements);
@@ -129,11 +137,11 @@ S cmu_at(const Blowing& blowing, S mach, int element, int elements) {
 }  // namespace
 
 double blowing_cmu(const Blowing& blowing, double mach, int element, int elements) {
-  return cmu_at(blowing, mach, element, elements);
+  return cmu_at(blowing, mach, element, elements, 0.0);
 }
 
-Dual blowing_cmu(const Blowing& blowing, Dual mach, int element, int elements) {
-  return cmu_at(blowing, mach, element, elements);
+Dual blowing_cmu(const Blowing& blowing, Dual mach, int element, int elements, double level_rate) {
+  return cmu_at(blowing, mach, element, elements, level_rate);
 }
 
 }  // namespace ccflutter::aero

@@ -67,6 +67,14 @@ Eigen::Matrix<double, 3, 2> work_selection() {
 
 namespace {
 
+/// C_mu of a strip: the number, or its Dual carrying the airspeed's and the blowing level's rates.
+double strip_cmu(const aero::Blowing& b, double mach, int element, int elements, double) {
+  return aero::blowing_cmu(b, mach, element, elements);
+}
+Dual strip_cmu(const aero::Blowing& b, Dual mach, int element, int elements, double level_rate) {
+  return aero::blowing_cmu(b, mach, element, elements, level_rate);
+}
+
 /// A double matrix as one of scalar S (constants: zero derivative).
 template <class S>
 auto as(const Eigen::MatrixXd& m) {
@@ -236,16 +244,18 @@ bool AeroelasticModel::uniform_span() const {
 }
 
 ModalSystem AeroelasticModel::modal_system(double velocity, double density_factor, bool state_blocks) const {
-  return build<double>(velocity, density_factor, state_blocks);
+  return build<double>(velocity, density_factor, 0.0, state_blocks);
 }
 
 ModalSystemT<Dual> AeroelasticModel::modal_system_derivative(double velocity, double density_factor,
                                                              FlightRate rate, bool state_blocks) const {
-  return build<Dual>(Dual(velocity, rate.velocity), Dual(density_factor, rate.density_factor), state_blocks);
+  return build<Dual>(Dual(velocity, rate.velocity), Dual(density_factor, rate.density_factor),
+                     rate.blowing_level, state_blocks);
 }
 
 template <class S>
-ModalSystemT<S> AeroelasticModel::build(S velocity, S density_factor, bool state_blocks) const {
+ModalSystemT<S> AeroelasticModel::build(S velocity, S density_factor, double blowing_level_rate,
+                                        bool state_blocks) const {
   using Matrix = typename ModalSystemT<S>::Matrix;
   const CaseDefinition& c = definition_;
   const int n = modes();
@@ -287,7 +297,7 @@ ModalSystemT<S> AeroelasticModel::build(S velocity, S density_factor, bool state
   bool first = true;
   for (const auto& st : strips_) {
     if (one_model && !first) break;
-    const S cmu = section ? S(0.0) : aero::blowing_cmu(c.blowing, mach, st.element, elements);
+    const S cmu = section ? S(0.0) : strip_cmu(c.blowing, mach, st.element, elements, blowing_level_rate);
     const aero::AirfoilPointT<S> point = c.airfoil.at(mach, cmu, c.flight.alpha_deg);
     aero::SectionAirfoilT<S> airfoil{point.lift_slope, point.moment_slope, point.lift_slope};
     if (c.aero.pitch_rate_moment == PitchRateMoment::Unblown)

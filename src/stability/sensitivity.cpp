@@ -436,9 +436,19 @@ class Engine {
     return r.repeated || (r.converged && r.separation < kRepeatedRootSeparation);
   }
 
-  /// dT/dtheta at (p, v).
+  /// The case's form at v with its exact derivative in the blowing level at fixed airspeed
+  /// (SensitivityParameter::blowing_level): evaluate_derivative gives T_theta.
+  RationalForm level_form(double v) const {
+    return rational_form(in_.model.modal_system_derivative(v, 1.0, {0.0, 0.0, 1.0}, false), neutral_, v, 0.0);
+  }
+
+  /// dT/dtheta at (p, v): exact for the blowing level, else the stencil of whole systems.
   MatrixXcd dT(const Stencil& s, double v, Cplx p) const {
     MatrixXcd D = MatrixXcd::Zero(def_modes(), def_modes());
+    if (s.parameter->blowing_level) {
+      level_form(v).evaluate_derivative(p, D);
+      return D;
+    }
     for (std::size_t k = 0; k < s.models.size(); ++k)
       D += s.parameter->stencil[k].weight * form_at(form(*s.models[k], s.neutral[k], v), p);
     return D;
@@ -576,9 +586,7 @@ class Engine {
         add(s, quantity, c.mode, v, v, kNan, kGridLine);
         continue;
       }
-      MatrixXd Xt = MatrixXd::Zero(n, n);
-      for (std::size_t k = 0; k < s.models.size(); ++k)
-        Xt += s.parameter->stencil[k].weight * zero(form(*s.models[k], s.neutral[k], v));
+      const MatrixXd Xt = dT(s, v, 0.0).real();
       add(s, quantity, c.mode, v, v, -left.dot(Xt * right) / xv, kOk);
     }
   }
@@ -685,14 +693,18 @@ class Engine {
   static FormJet form_jet(const RationalForm& f, Cplx p) {
     FormJet j;
     f.evaluate(p, j.T, j.Tp, j.Tpp);
-    f.evaluate_derivative(p, j.TV);
+    derivative_jet(f, p, j.TV, j.TVp);
+    return j;
+  }
+  /// T_t and T_tp of a form carrying its derivative along t (airspeed, or the blowing level).
+  static void derivative_jet(const RationalForm& f, Cplx p, MatrixXcd& Tt, MatrixXcd& Ttp) {
+    f.evaluate_derivative(p, Tt);
     const FormDerivative& d = *f.derivative;
-    j.TVp = (2.0 * p) * d.M.cast<Cplx>() + d.C.cast<Cplx>();
+    Ttp = (2.0 * p) * d.M.cast<Cplx>() + d.C.cast<Cplx>();
     for (std::size_t k = 0; k < f.poles.size(); ++k) {
       const Cplx c = 1.0 / (p - f.poles[k]);
-      j.TVp += (c * c) * d.Q[k].cast<Cplx>() + (2.0 * c * c * c * d.poles[k]) * f.Q[k].cast<Cplx>();
+      Ttp += (c * c) * d.Q[k].cast<Cplx>() + (2.0 * c * c * c * d.poles[k]) * f.Q[k].cast<Cplx>();
     }
-    return j;
   }
 
   /// zeta = -a / r of p = a + i b (r = |p|): its gradient and Hessian in (a, b), so that along
@@ -724,7 +736,9 @@ class Engine {
   ///                      + (T_s + p_s T_p) z_t + (T_t + p_t T_p) z_s; 0],
   /// T_V and T_Vp exact (forward mode), T_VV the central difference of the exact T_V at fixed p
   /// over v +- delta inside the smooth piece (Richardson: v +- delta and v +- delta / 2), and
-  /// T_theta, T_thetap, T_Vtheta the parameter's stencil of T, T_p and the exact T_V at v.
+  /// T_theta, T_thetap, T_Vtheta the parameter's stencil of T, T_p and the exact T_V at v (for the
+  /// blowing level: T_theta, T_thetap exact, T_Vtheta their T_theta's central difference in v,
+  /// Richardson as T_VV).
   /// Also the least damping's zeta_theta (envelope theorem). Per stencil into m.
   void location_derivatives(const RootPoint& r, double v, Minimum& m) const {
     const Cplx p = r.p;
@@ -739,9 +753,12 @@ class Engine {
       exact_form(in_.model, neutral_, x).evaluate_derivative(p, TV);
       return TV;
     };
-    const MatrixXcd wide = (tv_at(v + delta) - tv_at(v - delta)) / (2 * delta);
-    const MatrixXcd narrow = (tv_at(v + 0.5 * delta) - tv_at(v - 0.5 * delta)) / delta;
-    const MatrixXcd TVV = (4.0 * narrow - wide) / 3.0;
+    const auto central = [&](const auto& at, double h) -> MatrixXcd { return (at(v + h) - at(v - h)) / (2 * h); };
+    const auto richardson = [&](const MatrixXcd& wide, const MatrixXcd& narrow) -> MatrixXcd {
+      return (4.0 * narrow - wide) / 3.0;
+    };
+    const MatrixXcd wide = central(tv_at, delta);
+    const MatrixXcd TVV = richardson(wide, central(tv_at, 0.5 * delta));
     // The bordered Jacobian.
     MatrixXcd B = MatrixXcd::Zero(n + 1, n + 1);
     B.topLeftCorner(n, n) = J0.T;
@@ -776,7 +793,12 @@ class Engine {
         continue;
       }
       MatrixXcd Tt = MatrixXcd::Zero(n, n), Ttp = Tt, TVt = Tt;
-      for (std::size_t k = 0; k < s.models.size(); ++k) {
+      if (s.parameter->blowing_level) {
+        derivative_jet(level_form(v), p, Tt, Ttp);
+        const auto tt_at = [&](double x) { return dT(s, x, p); };
+        TVt = richardson(central(tt_at, delta), central(tt_at, 0.5 * delta));
+      }
+      for (std::size_t k = 0; !s.parameter->blowing_level && k < s.models.size(); ++k) {
         const double w = s.parameter->stencil[k].weight;
         const bool own = s.models[k] == &in_.model;
         const FormJet Jk = own ? J0 : [&] {

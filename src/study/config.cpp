@@ -750,6 +750,9 @@ stability::SensitivityParameter sensitivity_parameter(const Value& tree, const s
     stencil(kStructuralStep * scale, case_at(tree, key, theta + kStructuralStep * scale, cache));
   else
     stencil(kAeroStep * scale, std::move(plus));
+  using aero::BlowingSchedule;
+  p.blowing_level = (key == "wing.blowing.cmu" && c.blowing.schedule == BlowingSchedule::ConstantCmu) ||
+                    (key == "wing.blowing.cmu_mach2" && c.blowing.schedule == BlowingSchedule::ConstantPressureRatio);
   return p;
 }
 

@@ -331,6 +331,135 @@ TEST_CASE("baseline aircraft, high blowing: every derivative equals finite diffe
     CHECK(std::any_of(all.begin(), all.end(), [&](const Agreement& a) { return a.quantity == q; }));
 }
 
+namespace {
+
+/// The airfoil table with the C_mu cell [cmu_i, cmu_i+1] that holds `cmu` continued linearly over
+/// `extra` grid intervals on either side, at every alpha and Mach: the grid columns inside the
+/// wider cell are dropped and its two edge columns set to the narrow cell's linear function of
+/// C_mu. Bilinear lookups inside the narrow cell are the same function (to rounding), so a case
+/// whose event lies there has the same event and derivatives as with the original table, but
+/// stays smooth over a range of the parameter that the original grid line would cut short.
+std::shared_ptr<const aero::AirfoilTable> continued_table(const aero::AirfoilTable& t, double cmu, int extra) {
+  const auto& g = t.cmu;
+  const auto above = std::upper_bound(g.begin(), g.end(), cmu);
+  REQUIRE((above != g.begin() && above != g.end()));
+  const long i = (above - g.begin()) - 1;
+  const long lo = std::max(0L, i - extra), hi = std::min(static_cast<long>(g.size()) - 1, i + 1 + extra);
+  auto out = std::make_shared<aero::AirfoilTable>(t);
+  out->cmu.assign(g.begin(), g.begin() + lo + 1);
+  out->cmu.insert(out->cmu.end(), g.begin() + hi, g.end());
+  const std::size_t n = g.size(), rows = t.lift_slope.size() / n;
+  const auto continue_rows = [&](const std::vector<double>& f) {
+    std::vector<double> c;
+    for (std::size_t r = 0; r < rows; ++r) {
+      const double* row = f.data() + r * n;
+      const auto linear = [&](double x) { return row[i] + (x - g[i]) / (g[i + 1] - g[i]) * (row[i + 1] - row[i]); };
+      c.insert(c.end(), row, row + lo);
+      c.push_back(linear(g[lo]));
+      c.push_back(linear(g[hi]));
+      c.insert(c.end(), row + hi + 1, row + n);
+    }
+    return c;
+  };
+  out->lift_slope = continue_rows(t.lift_slope);
+  out->moment_slope = continue_rows(t.moment_slope);
+  REQUIRE(out->problems().empty());
+  return out;
+}
+
+/// The case of `tree` with `key` at x, its sensitivities to `key`, on `table` (its stencil too).
+stability::CaseResult analyse_on_table(study::Value tree, const std::string& key, double x,
+                                       const std::shared_ptr<const aero::AirfoilTable>& table) {
+  study::set_path(tree, key, study::Value::number(x));
+  auto d = definition(tree, {key});
+  d.airfoil.table = table;
+  for (auto& p : d.sensitivities)
+    for (auto& point : p.stencil)
+      if (point.definition) {
+        auto moved = std::make_shared<stability::CaseDefinition>(*point.definition);
+        moved->airfoil.table = table;
+        point.definition = moved;
+      }
+  const auto r = stability::analyse_case(d);
+  REQUIRE(r.status == stability::CaseStatus::Ok);
+  return r;
+}
+
+const Sensitivity& row_of(const stability::CaseResult& r, const std::string& quantity, const std::string& mode) {
+  for (const auto& s : r.sensitivities)
+    if (s.quantity == quantity && s.mode == mode) return s;
+  FAIL("no row " << quantity << " (" << mode << ")");
+  return r.sensitivities.front();
+}
+
+}  // namespace
+
+// The flat 1T minimum of the high-blowing baseline sits 0.02 ft/s below the C_mu = 0.925 grid
+// line, which the blowing level moves by 0.5 V* dtheta/theta: whole analyses of the original
+// table can step cmu_mach2 by at most 1.9e-4 theta, where the change of the location (normalised
+// derivative -1.5e-6) is at the rounding of the location itself. The reference here is whole
+// analyses on the table continued linearly across that line (continued_table): the same function
+// around the minimum, so the same location and derivatives at theta, and smooth for +-8 % of theta.
+TEST_CASE("baseline 1T minimum: its derivatives in cmu_mach2 against whole analyses on the continued table", "[sensitivity][whole]") {
+  const std::string key = "wing.blowing.cmu_mach2";
+  const auto tree = config_tree("baseline");
+  const double theta = *study::find_path(tree, key)->as_number();
+  const auto original = stability::analyse_case(definition(tree, {key}));
+  REQUIRE(original.status == stability::CaseStatus::Ok);
+  const Sensitivity& where = row_of(original, "least_damping_velocity", "1T");
+  const Sensitivity& least = row_of(original, "least_damping", "1T");
+  REQUIRE(where.status == "ok");
+  REQUIRE(least.status == "ok");
+  const auto base = definition(tree, {key});
+  const double mach = where.quantity_value * std::cos(base.wing.sweep) / base.flight.speed_of_sound;
+  const auto table = continued_table(*base.airfoil.table, theta / (mach * mach), 4);
+  const double width = 0.1;  // C_mu 0.825-1.05 around C_mu* = 0.9255
+  INFO("V* " << where.quantity_value << " Mach " << mach << " C_mu* " << theta / (mach * mach));
+  REQUIRE(table->cmu.size() + 8 == base.airfoil.table->cmu.size());
+
+  // At theta the continued table gives the same minimum and the same derivatives (to rounding).
+  const auto same = analyse_on_table(tree, key, theta, table);
+  const Sensitivity& where0 = row_of(same, "least_damping_velocity", "1T");
+  const Sensitivity& least0 = row_of(same, "least_damping", "1T");
+  CHECK(where0.quantity_value == Approx(where.quantity_value).epsilon(1e-12));
+  CHECK(least0.quantity_value == Approx(least.quantity_value).epsilon(1e-12));
+  CHECK(where0.derivative == Approx(where.derivative).epsilon(1e-8));
+  CHECK(least0.derivative == Approx(least.derivative).epsilon(1e-8));
+
+  // Fourth-order central differences of whole analyses, the modes recomputed and the minimum
+  // refined in each, at three steps (the stencil's C_mu* stays inside the continued cell). A whole
+  // analysis refines the location to ~1e-13 relative, which over +-2H moves the difference by
+  // ~1e-6 of this tiny derivative (normalised -1.5e-6): the three agree to that, and the engine
+  // agrees with each to 1e-5.
+  std::vector<double> steps = {1e-2, 2e-2, 4e-2}, location_fd, value_fd;
+  for (const double rel : steps) {
+    REQUIRE(2 * rel < width / 0.9255);
+    const double H = rel * theta;
+    double v[4], z[4];
+    int k = 0;
+    for (const double o : {-2 * H, -H, H, 2 * H}) {
+      const auto r = analyse_on_table(tree, key, theta + o, table);
+      v[k] = row_of(r, "least_damping_velocity", "1T").quantity_value;
+      z[k++] = row_of(r, "least_damping", "1T").quantity_value;
+    }
+    location_fd.push_back((8 * (v[2] - v[1]) - (v[3] - v[0])) / (12 * H));
+    value_fd.push_back((8 * (z[2] - z[1]) - (z[3] - z[0])) / (12 * H));
+    if (std::getenv("CCFLUTTER_SENSITIVITY_REPORT"))
+      fmt::print("cmu_mach2 -> 1T at H {:.3g} theta: location {:.10g} (engine {:.10g}, rel {:.2e}), least damping {:.10g} "
+                 "(engine {:.10g}, rel {:.2e})\n",
+                 rel, location_fd.back(), where.derivative, std::abs(where.derivative / location_fd.back() - 1),
+                 value_fd.back(), least.derivative, std::abs(least.derivative / value_fd.back() - 1));
+  }
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    INFO("H " << steps[i] << " theta: location engine " << where.derivative << ", whole analyses " << location_fd[i]
+              << "; least damping engine " << least.derivative << ", whole analyses " << value_fd[i]);
+    CHECK(std::abs(location_fd[i] - location_fd[1]) <= 3e-6 * std::abs(location_fd[1]));
+    CHECK(std::abs(value_fd[i] - value_fd[1]) <= 3e-6 * std::abs(value_fd[1]));
+    CHECK(std::abs(where.derivative - location_fd[i]) <= 1e-5 * std::abs(location_fd[i]));
+    CHECK(std::abs(least.derivative - value_fd[i]) <= 1e-5 * std::abs(value_fd[i]));
+  }
+}
+
 TEST_CASE("Goland wing: derivatives to EI and GJ equal finite differences of whole analyses", "[sensitivity][whole]") {
   const std::vector<std::string> keys = {"wing.EI", "wing.GJ"};
   const auto r = stability::analyse_case(definition(config_tree("goland"), keys));

@@ -39,7 +39,10 @@ double spanwise_factor(const Blowing& blowing, int element, int elements);
 
 /// C_mu at normal Mach `mach` (based on q_n) for an element.
 double blowing_cmu(const Blowing& blowing, double mach, int element, int elements);
-/// The same with the derivative of a Dual Mach number carried along.
-Dual blowing_cmu(const Blowing& blowing, Dual mach, int element, int elements);
+/// The same with the derivative of a Dual Mach number carried along, and `level_rate` =
+/// d(level)/dt of the schedule's level (constant_cmu: cmu; constant_pressure_ratio: cmu_mach2; C_mu
+/// is proportional to it): a parameter that is the level gets its exact C_mu derivative (ignored
+/// by duct_pressure and none).
+Dual blowing_cmu(const Blowing& blowing, Dual mach, int element, int elements, double level_rate = 0.0);
 
 }  // namespace ccflutter::aero

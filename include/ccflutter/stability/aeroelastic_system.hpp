@@ -60,6 +60,9 @@ using ModalSystem = ModalSystemT<double>;
 struct FlightRate {
   double velocity = 1.0;
   double density_factor = 0.0;
+  /// d(level)/dt of the blowing schedule's level (aero::blowing_cmu): {0, 0, 1} differentiates
+  /// the system with respect to the level itself at fixed airspeed (sensitivities).
+  double blowing_level = 0.0;
 };
 
 class AeroelasticModel {
@@ -90,7 +93,7 @@ class AeroelasticModel {
 
  private:
   template <class S>
-  ModalSystemT<S> build(S velocity, S density_factor, bool state_blocks) const;
+  ModalSystemT<S> build(S velocity, S density_factor, double blowing_level_rate, bool state_blocks) const;
   template <class S>
   static bool shares_poles(const std::vector<aero::StripAeroT<S>>& strips);
   template <class S>

@@ -77,6 +77,12 @@ struct SensitivityParameter {
     std::shared_ptr<const CaseDefinition> definition;  ///< null: the case itself (offset 0)
   };
   std::vector<Point> stencil;
+  /// theta is the level of the blowing schedule (wing.blowing.cmu of constant_cmu,
+  /// wing.blowing.cmu_mach2 of constant_pressure_ratio): C_mu of every strip is proportional to it,
+  /// and dT/dtheta at a fixed airspeed is formed exactly (forward mode, FlightRate::blowing_level)
+  /// instead of from the stencil, whose difference of whole systems loses eps |T| / h to
+  /// rounding against an aerodynamic change that can be 1e-6 of T.
+  bool blowing_level = false;
   bool central() const { return stencil.size() == 2; }
 };
 
