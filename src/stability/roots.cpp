@@ -344,7 +344,7 @@ FormDerivative derivative_of(const FormParts<Dual>& d, double velocity) {
   }
   if (!t.finite())
     throw NumericalError(fmt::format(
-        "the airspeed derivative of the aeroelastic matrices at V = {} has non-finite entries",
+        "the derivative of the aeroelastic matrices at V = {} has non-finite entries",
         velocity));
   return t;
 }

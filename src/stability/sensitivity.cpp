@@ -337,8 +337,9 @@ constexpr double kMinimumStep = 1e-4;
 constexpr double kCurvatureStep = 1e-4;
 /// A location derivative is printed only when the locations from the Richardson T_VV and from the
 /// plain central T_VV agree to this, relative (or to 1e-9 of |V* / theta|, a normalised 1e-9, for
-/// a derivative that is nearly 0). This checks the curvature's difference only: zeta_Vtheta is
-/// shared by both (analytic from the stencil's exact forms) and is checked against whole analyses
+/// a derivative that is nearly 0). For the blowing level the check's location also takes the plain
+/// central T_Vtheta (an airspeed difference of the exact T_theta, like T_VV); for other parameters
+/// zeta_Vtheta is shared by both (the stencil of exact T_V) and is checked against whole analyses
 /// by the tests ([whole]), not at run time.
 constexpr double kLocationAgreement = 1e-5;
 
@@ -792,13 +793,12 @@ class Engine {
         m.location_statuses.push_back(kGridLine);
         continue;
       }
-      MatrixXcd Tt = MatrixXcd::Zero(n, n), Ttp = Tt, TVt = Tt;
-      if (s.parameter->blowing_level) {
-        derivative_jet(level_form(v), p, Tt, Ttp);
-        const auto tt_at = [&](double x) { return dT(s, x, p); };
-        TVt = richardson(central(tt_at, delta), central(tt_at, 0.5 * delta));
-      }
-      for (std::size_t k = 0; !s.parameter->blowing_level && k < s.models.size(); ++k) {
+      // T_theta, T_thetap and T_Vtheta (for the blowing level also T_Vtheta's plain central
+      // difference, the check of its Richardson value as `wide` is of T_VV's).
+      MatrixXcd Tt = MatrixXcd::Zero(n, n), Ttp = Tt, TVt = Tt, TVt_check;
+      const bool level = s.parameter->blowing_level;
+      if (level) derivative_jet(level_form(v), p, Tt, Ttp);
+      for (std::size_t k = 0; !level && k < s.models.size(); ++k) {
         const double w = s.parameter->stencil[k].weight;
         const bool own = s.models[k] == &in_.model;
         const FormJet Jk = own ? J0 : [&] {
@@ -815,16 +815,24 @@ class Engine {
       const VectorXcd xt = solve(Tt * z);
       const VectorXcd zt = xt.head(n);
       const Cplx pt = xt(n);
-      const VectorXcd top = TVt * z + pt * (J0.TVp * z) + pV * (Ttp * z) + pV * pt * (J0.Tpp * z) +
-                            J0.TV * zt + pV * (J0.Tp * zt) + Tt * zV + pt * (J0.Tp * zV);
-      const double zeta_vt = zeta.second(pV, pt, solve(top)(n));
       m.value.push_back(zeta.first(pt));
       if (!curved) {
         m.location.push_back(kNan);
         m.location_statuses.push_back(kIllConditioned);
         continue;
       }
-      const double location = -zeta_vt / zeta_vv, check = -zeta_vt / check_vv;
+      if (level) {
+        const auto tt_at = [&](double x) { return dT(s, x, p); };
+        TVt_check = central(tt_at, delta);
+        TVt = richardson(TVt_check, central(tt_at, 0.5 * delta));
+      }
+      const auto zeta_vt = [&](const MatrixXcd& tvt) {
+        const VectorXcd top = tvt * z + pt * (J0.TVp * z) + pV * (Ttp * z) + pV * pt * (J0.Tpp * z) +
+                              J0.TV * zt + pV * (J0.Tp * zt) + Tt * zV + pt * (J0.Tp * zV);
+        return zeta.second(pV, pt, solve(top)(n));
+      };
+      const double vt = zeta_vt(TVt);
+      const double location = -vt / zeta_vv, check = -(level ? zeta_vt(TVt_check) : vt) / check_vv;
       const double theta = s.parameter->value != 0 ? std::abs(s.parameter->value) : 1.0;
       const bool agree = std::abs(location - check) <=
                          std::max(kLocationAgreement * std::abs(location), 1e-9 * v / theta);

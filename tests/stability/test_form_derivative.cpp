@@ -101,6 +101,56 @@ TEST_CASE("dT/dV with a monotone (PCHIP) airfoil table", "[stability][derivative
   }
 }
 
+TEST_CASE("dT/dtheta of the blowing level (forward mode) equals a high-order difference of whole forms",
+          "[stability][derivative]") {
+  // FlightRate::blowing_level = 1 at fixed airspeed: the exact T_theta of the sensitivities for
+  // theta = wing.blowing.cmu_mach2 (constant_pressure_ratio) or wing.blowing.cmu (constant_cmu).
+  struct Variant {
+    const char* name;
+    std::string overlay;
+  };
+  for (const Variant& variant :
+       {Variant{"constant_pressure_ratio", ""}, Variant{"full solver", "{analysis.solver: full}"},
+        Variant{"spanwise blowing", "{wing.blowing.spanwise_factor: [1.0, 0.5]}"},
+        Variant{"constant_cmu", "{wing.blowing: {schedule: constant_cmu, cmu: 0.0305}}"}}) {
+    const CaseDefinition c = baseline_high_blowing(variant.overlay);
+    const bool per_mach2 = c.blowing.schedule == aero::BlowingSchedule::ConstantPressureRatio;
+    const double level = per_mach2 ? c.blowing.cmu_mach2 : c.blowing.cmu;
+    const auto at_level = [&](double x) {
+      CaseDefinition d = c;
+      (per_mach2 ? d.blowing.cmu_mach2 : d.blowing.cmu) = x;
+      return d;
+    };
+    const auto structure = std::make_shared<const StructuralCase>(build_structure(c));
+    const AeroelasticModel model(c, structure);
+    const auto neutral = neutral_subspace(model);
+    for (double v : {392.0, 700.0}) {
+      // The largest step (halving from 5e-3 of the level) whose stencil stays in one table cell.
+      double h = 5e-3 * level;
+      while (h > 1e-5 * level && (aero_piece(at_level(level - 3 * h), v) != aero_piece(c, v) ||
+                                  aero_piece(at_level(level + 3 * h), v) != aero_piece(c, v)))
+        h *= 0.5;
+      INFO(variant.name << ", V = " << v);
+      REQUIRE(h > 1e-5 * level);
+      const RationalForm exact = rational_form(model.modal_system_derivative(v, 1.0, {0.0, 0.0, 1.0}, false), neutral, v, 0.0);
+      for (Complex p : {Complex(0.0, 20.0), Complex(-3.0, 60.0), Complex(-1.0, 150.0), Complex(0.5, 0.0)}) {
+        MatrixXcd Tt;
+        exact.evaluate_derivative(p, Tt);
+        const MatrixXcd fd = central6(
+            [&](double x) {
+              const AeroelasticModel m(at_level(x), structure);
+              MatrixXcd T;
+              rational_form(m.modal_system(v, 1.0, false), neutral_subspace(m), v).evaluate(p, T);
+              return T;
+            },
+            level, h);
+        INFO(variant.name << ", V = " << v << ", p = " << p << ", h = " << h / level << " of the level");
+        CHECK((Tt - fd).norm() / fd.norm() < 1e-7);
+      }
+    }
+  }
+}
+
 TEST_CASE("dT/ds of the density family of the start", "[stability][derivative]") {
   const CaseDefinition c = baseline_high_blowing();
   const auto structure = std::make_shared<const StructuralCase>(build_structure(c));

@@ -306,25 +306,22 @@ TEST_CASE("baseline aircraft, high blowing: every derivative equals finite diffe
     }
   }
   CHECK(located == static_cast<int>(keys.size()));
-  // The sweep's (normalised NaN at sweep 0, and below the 1e-4 of check_agreement per degree)
-  // against whole analyses with the step at which their reference is stable (0.1 deg): 1e-5.
-  const auto tree = config_tree("baseline");
-  const auto location = [](const stability::CaseResult& c) {
-    for (const auto& s : c.sensitivities)
-      if (s.quantity == "least_damping_velocity" && s.mode == "1T") return s;
-    FAIL("no 1T location row");
-    return Sensitivity{};
-  };
-  const double H = 0.1;
-  double y[4];
-  int k = 0;
-  for (const double o : {-2 * H, -H, H, 2 * H}) y[k++] = location(analyse_at(tree, "wing.sweep", o)).quantity_value;
-  const double reference = (8 * (y[2] - y[1]) - (y[3] - y[0])) / (12 * H);
-  double sweep = std::nan("");
-  for (const auto& s : r.sensitivities)
-    if (s.parameter == "wing.sweep" && s.quantity == "least_damping_velocity" && s.mode == "1T") sweep = s.derivative;
-  INFO("1T location per deg of sweep: analytic " << sweep << ", whole analyses " << reference << " (H 0.1 deg)");
-  CHECK(std::abs(sweep - reference) <= 1e-5 * std::abs(reference));
+  // The sweep's rows (normalised NaN at sweep 0, and the 1T rows below the 1e-4 of check_agreement
+  // per degree) against whole analyses with the step at which their reference is stable
+  // (H = 0.1 deg, where the 1T minimum moves by 1e-6 of itself; at 0.01 deg the reference of the
+  // 1T least damping is still 5e-6 off its value at 0.03-0.6 deg): 1e-5 for every row with a
+  // derivative (the minima on C_mu grid lines do not move with the sweep at 0: exactly 0).
+  const auto sweep = compare_with_whole_analyses("baseline", "wing.sweep", r, 0.1);
+  report(sweep);
+  int sweep_rows = 0;
+  for (const auto& a : sweep) {
+    if (a.analytic == 0.0) continue;
+    INFO("wing.sweep -> " << a.quantity << " (" << a.mode << "): analytic " << a.analytic << ", whole analyses "
+                          << a.reference << " (H " << a.step << " deg)");
+    CHECK(a.relative <= 1e-5);
+    ++sweep_rows;
+  }
+  CHECK(sweep_rows >= 8);
   // Every derivative kind is checked: crossings, least damping and where, required damping.
   for (const char* q : {"flutter_recovery", "flutter_onset", "divergence_recovery", "least_damping",
                         "least_damping_velocity", "required_structural_damping"})
@@ -340,6 +337,7 @@ namespace {
 /// whose event lies there has the same event and derivatives as with the original table, but
 /// stays smooth over a range of the parameter that the original grid line would cut short.
 std::shared_ptr<const aero::AirfoilTable> continued_table(const aero::AirfoilTable& t, double cmu, int extra) {
+  REQUIRE(t.interpolation == aero::Interpolation::Bilinear);  // (PCHIP would use the neighbours)
   const auto& g = t.cmu;
   const auto above = std::upper_bound(g.begin(), g.end(), cmu);
   REQUIRE((above != g.begin() && above != g.end()));
@@ -399,7 +397,8 @@ const Sensitivity& row_of(const stability::CaseResult& r, const std::string& qua
 // table can step cmu_mach2 by at most 1.9e-4 theta, where the change of the location (normalised
 // derivative -1.5e-6) is at the rounding of the location itself. The reference here is whole
 // analyses on the table continued linearly across that line (continued_table): the same function
-// around the minimum, so the same location and derivatives at theta, and smooth for +-8 % of theta.
+// around the minimum, so the same location and derivatives at theta, and smooth for -21 % to +40 %
+// of theta.
 TEST_CASE("baseline 1T minimum: its derivatives in cmu_mach2 against whole analyses on the continued table", "[sensitivity][whole]") {
   const std::string key = "wing.blowing.cmu_mach2";
   const auto tree = config_tree("baseline");
@@ -412,10 +411,15 @@ TEST_CASE("baseline 1T minimum: its derivatives in cmu_mach2 against whole analy
   REQUIRE(least.status == "ok");
   const auto base = definition(tree, {key});
   const double mach = where.quantity_value * std::cos(base.wing.sweep) / base.flight.speed_of_sound;
-  const auto table = continued_table(*base.airfoil.table, theta / (mach * mach), 4);
-  const double width = 0.1;  // C_mu 0.825-1.05 around C_mu* = 0.9255
-  INFO("V* " << where.quantity_value << " Mach " << mach << " C_mu* " << theta / (mach * mach));
-  REQUIRE(table->cmu.size() + 8 == base.airfoil.table->cmu.size());
+  const double cmu = theta / (mach * mach);  // C_mu* = 0.9255 (C_mu = cmu_mach2 / M^2)
+  const auto table = continued_table(*base.airfoil.table, cmu, 8);
+  INFO("V* " << where.quantity_value << " Mach " << mach << " C_mu* " << cmu);
+  REQUIRE(table->cmu.size() + 16 == base.airfoil.table->cmu.size());
+  // The continued cell around C_mu* (0.725-1.3): C_mu moves with theta at fixed airspeed, so theta
+  // may move by this much relative before the minimum leaves it.
+  const auto cell = std::upper_bound(table->cmu.begin(), table->cmu.end(), cmu);
+  const double room = std::min(cmu / *(cell - 1) - 1, *cell / cmu - 1);
+  REQUIRE(room > 0.2);
 
   // At theta the continued table gives the same minimum and the same derivatives (to rounding).
   const auto same = analyse_on_table(tree, key, theta, table);
@@ -428,17 +432,21 @@ TEST_CASE("baseline 1T minimum: its derivatives in cmu_mach2 against whole analy
 
   // Fourth-order central differences of whole analyses, the modes recomputed and the minimum
   // refined in each, at three steps (the stencil's C_mu* stays inside the continued cell). A whole
-  // analysis refines the location to ~1e-13 relative, which over +-2H moves the difference by
-  // ~1e-6 of this tiny derivative (normalised -1.5e-6): the three agree to that, and the engine
-  // agrees with each to 1e-5.
-  std::vector<double> steps = {1e-2, 2e-2, 4e-2}, location_fd, value_fd;
+  // analysis refines the location to ~1e-13 relative (7e-12 ft/s), which moves the difference by
+  // up to 1.5 e / H: 2.7e-7 ft/s, 1e-5 of this tiny derivative (normalised -1.5e-6), at
+  // H = 1e-2 theta, hence steps of 2e-2 to 8e-2 theta (5e-6 to 1.3e-6 of it): the three agree to
+  // 3e-6, and the engine agrees with each to 1e-5.
+  std::vector<double> steps = {2e-2, 4e-2, 8e-2}, location_fd, value_fd;
   for (const double rel : steps) {
-    REQUIRE(2 * rel < width / 0.9255);
+    REQUIRE(2 * rel < room);
     const double H = rel * theta;
     double v[4], z[4];
     int k = 0;
     for (const double o : {-2 * H, -H, H, 2 * H}) {
       const auto r = analyse_on_table(tree, key, theta + o, table);
+      // ok: the minimum refined by the engine (not the analysis' coarser event).
+      REQUIRE(row_of(r, "least_damping_velocity", "1T").status == "ok");
+      REQUIRE(row_of(r, "least_damping", "1T").status == "ok");
       v[k] = row_of(r, "least_damping_velocity", "1T").quantity_value;
       z[k++] = row_of(r, "least_damping", "1T").quantity_value;
     }
@@ -724,5 +732,48 @@ TEST_CASE("status not_located: a corner minimum whose one-sided slopes cannot be
     CHECK(s->status == "not_located");
     CHECK(std::isnan(s->derivative));
     CHECK(std::isnan(s->normalised));
+  }
+}
+
+// The SP divergence recovery's derivatives to EI and pitch inertia (normalised 7.5e-6 and 8e-6,
+// held by check_agreement to the absolute floor only): the engine against whole analyses whose
+// crossings are polished to rounding (a secant on det T~(0) of the perturbed model, modes
+// recomputed), at three steps. A diagnostic (docs/SENSITIVITIES.md, "Rows below the floor"), not
+// run by default: build/test_stability "[.divergence_steps]".
+TEST_CASE("SP divergence recovery: polished whole analyses against the engine", "[.divergence_steps]") {
+  const auto tree = config_tree("baseline");
+  for (const std::string key : {"wing.EI", "fuselage.pitch_inertia"}) {
+    const double theta = *study::find_path(tree, key)->as_number();
+    const auto polished = [&](double x) {
+      study::Value t = tree;
+      study::set_path(t, key, study::Value::number(x));
+      const auto d = study::parse_case_config(t, cache()).definition;
+      const double v = row_of(stability::analyse_case(definition(t, {key})), "divergence_recovery", "SP").quantity_value;
+      const auto structure = std::make_shared<const stability::StructuralCase>(stability::build_structure(d));
+      const stability::AeroelasticModel model(d, structure);
+      const auto neutral = stability::neutral_subspace(model);
+      const auto det = [&](double u) {
+        const auto f = stability::rational_form(model.modal_system(u, 1.0, false), neutral, u);
+        return stability::form_at(f, 0.0).real().determinant();
+      };
+      double a = v, b = v * (1 + 1e-9), ga = det(a), gb = det(b);
+      for (int it = 0; it < 30 && std::abs(b - a) > 1e-16 * v && gb != ga; ++it) {
+        const double c = b - gb * (b - a) / (gb - ga);
+        a = b;
+        ga = gb;
+        b = c;
+        gb = det(b);
+      }
+      return b;
+    };
+    fmt::print("{}: engine {:.10g}\n", key, row_of(stability::analyse_case(definition(tree, {key})), "divergence_recovery", "SP").derivative);
+    for (const double rel : {3e-3, 1e-2, 3e-2}) {
+      const double H = rel * std::abs(theta);
+      double y[4];
+      int k = 0;
+      for (const double o : {-2 * H, -H, H, 2 * H}) y[k++] = polished(theta + o);
+      fmt::print("  H {} theta: 4th-order difference of polished crossings {:.10g}\n", rel,
+                 (8 * (y[2] - y[1]) - (y[3] - y[0])) / (12 * H));
+    }
   }
 }

@@ -8,7 +8,9 @@
 //   dp/dtheta = -(y^H T_theta z) / (y^H T_p z),
 // where T_theta is the central difference of the assembled modal system at fixed p and airspeed
 // over the stencil of SensitivityParameter (the modes of the structure moved along with theta,
-// Nelson's method, so that the derivative includes the change of the modal basis). With the
+// Nelson's method, so that the derivative includes the change of the modal basis), or, where theta
+// is the level of the blowing schedule (SensitivityParameter::blowing_level), the exact forward-mode
+// derivative of the system in that level. With the
 // damping ratio zeta(V, theta) of the root and g = zeta + zeta_s the crossing condition:
 //   crossing speed      dV_c/dtheta = -(zeta_theta + dzeta_s/dtheta) / zeta_V  (implicit function)
 //   least damping       dzeta*/dtheta = zeta_theta at the refined minimum        (envelope theorem)
@@ -17,7 +19,8 @@
 // zeta_V from the exact T_V (forward mode, roots.hpp); the second derivatives zeta_VV and
 // zeta_Vtheta from the second derivatives of the root (a bordered solve for the eigenvector
 // derivatives on the n x n form, T_Vp exact, T_VV a difference of the exact T_V at fixed p inside
-// one smooth piece of the aerodynamic data, T_Vtheta the parameter's stencil of the exact T_V).
+// one smooth piece of the aerodynamic data, T_Vtheta the parameter's stencil of the exact T_V, or
+// for the blowing level the airspeed difference of the exact T_theta).
 // Repeated or coalescing roots, tangencies and table grid lines are reported by the row's status,
 // never as a number.
 
