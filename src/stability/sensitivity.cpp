@@ -241,6 +241,23 @@ class NelsonModes {
   std::vector<std::unique_ptr<LU>> lu_;
 };
 
+using SparseMatrix = Eigen::SparseMatrix<double>;
+
+/// K' and M' of a parameter that changes the structure: the stencil's sum of assembled matrices,
+/// taken before the product with the modes. (The sum of the products K_k Phi, each a smooth mode
+/// times a stiffness with ~1e4-fold cancellation, lost 1e4 eps / h of K' Phi: 2e-4 of the SP
+/// divergence recovery's derivative to EI, whose bilinear form is 7.5e-6 of the matrices' size.)
+std::pair<SparseMatrix, SparseMatrix> structure_derivative(const SensitivityParameter& parameter,
+                                                           const std::vector<structure::StructuralModel>& models) {
+  const auto& stencil = parameter.stencil;
+  SparseMatrix dK = stencil[0].weight * models[0].stiffness, dM = stencil[0].weight * models[0].mass;
+  for (std::size_t k = 1; k < stencil.size(); ++k) {
+    dK += stencil[k].weight * models[k].stiffness;
+    dM += stencil[k].weight * models[k].mass;
+  }
+  return {dK, dM};
+}
+
 std::vector<std::shared_ptr<const StructuralCase>> moved_structures(
     const CaseDefinition& definition, const std::shared_ptr<const StructuralCase>& base,
     const SensitivityParameter& parameter, NelsonModes& nelson) {
@@ -261,15 +278,11 @@ std::vector<std::shared_ptr<const StructuralCase>> moved_structures(
     if (m.free_dofs() != dofs || m.full_dofs != base->model.full_dofs)
       throw Error(fmt::format("{} changes the number of structural DOFs", parameter.key));
 
-  // dK/dtheta Phi, dM/dtheta Phi over the stencil (the assembled matrices times the modes: all
-  // Nelson's systems need of K' and M').
+  // dK/dtheta Phi, dM/dtheta Phi: all Nelson's systems need of K' and M'.
   const auto& basis = base->basis;
   const int n = static_cast<int>(basis.shapes.cols()), rigid = basis.rigid_modes;
-  MatrixXd dK_phi = MatrixXd::Zero(dofs, n), dM_phi = MatrixXd::Zero(dofs, n);
-  for (std::size_t k = 0; k < stencil.size(); ++k) {
-    dK_phi.noalias() += stencil[k].weight * (models[k].stiffness * basis.shapes);
-    dM_phi.noalias() += stencil[k].weight * (models[k].mass * basis.shapes);
-  }
+  const auto [dK, dM] = structure_derivative(parameter, models);
+  const MatrixXd dK_phi = dK * basis.shapes, dM_phi = dM * basis.shapes;
   MatrixXd dshapes = MatrixXd::Zero(dofs, n);
   VectorXd dlambda = VectorXd::Zero(n);
   for (int i = rigid; i < n; ++i) {

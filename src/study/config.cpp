@@ -701,8 +701,9 @@ std::string parameter_units(const std::string& key, UnitSystem u) {
 }
 
 /// Relative finite-difference steps of the assembled system (SENSITIVITIES.md): parameters that
-/// change the structure move the modes by Nelson's method from assembled K and M, whose
-/// difference loses about 1e4 eps / h to cancellation; the others enter the aerodynamics only.
+/// change the structure move the modes by Nelson's method from K' and M' of the assembled
+/// matrices (rounding eps / h per entry against the truncation h^2 of a curved structure); the
+/// others enter the aerodynamics only.
 constexpr double kStructuralStep = 1e-4;
 constexpr double kAeroStep = 1e-5;
 

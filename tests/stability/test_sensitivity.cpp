@@ -736,44 +736,102 @@ TEST_CASE("status not_located: a corner minimum whose one-sided slopes cannot be
 }
 
 // The SP divergence recovery's derivatives to EI and pitch inertia (normalised 7.5e-6 and 8e-6,
-// held by check_agreement to the absolute floor only): the engine against whole analyses whose
-// crossings are polished to rounding (a secant on det T~(0) of the perturbed model, modes
-// recomputed), at three steps. A diagnostic (docs/SENSITIVITIES.md, "Rows below the floor"), not
-// run by default: build/test_stability "[.divergence_steps]".
-TEST_CASE("SP divergence recovery: polished whole analyses against the engine", "[.divergence_steps]") {
+// below check_agreement's 1e-4: held there to the absolute floor only). A central difference of
+// whole analyses cannot resolve them: the crossings are refined to 1e-10, and even polished to
+// rounding (a secant on det T~(0) of the perturbed model, modes recomputed) they carry ~1e-5 of
+// this derivative as noise at H = 1e-2 theta, while V_d(theta) is curved enough that 4th- and
+// 6th-order differences drift by 1e-3 at H = 0.1 theta (build/test_stability "[.divergence_steps]").
+// The reference is the slope at theta of least-squares polynomials (degree 6 and 8) through 41
+// polished crossings on theta +- 6 %, which agree with each other to 8e-6.
+namespace {
+
+struct DivergenceReference {
+  double engine, degree6, degree8;
+};
+
+DivergenceReference sp_divergence_reference(const study::Value& tree, const std::string& key, bool report_steps) {
+  const double theta = *study::find_path(tree, key)->as_number();
+  const auto polished = [&](double x) {
+    study::Value t = tree;
+    study::set_path(t, key, study::Value::number(x));
+    const auto d = study::parse_case_config(t, cache()).definition;
+    const double v = row_of(stability::analyse_case(definition(t, {key})), "divergence_recovery", "SP").quantity_value;
+    const auto structure = std::make_shared<const stability::StructuralCase>(stability::build_structure(d));
+    const stability::AeroelasticModel model(d, structure);
+    const auto neutral = stability::neutral_subspace(model);
+    const auto det = [&](double u) {
+      const auto f = stability::rational_form(model.modal_system(u, 1.0, false), neutral, u);
+      return stability::form_at(f, 0.0).real().determinant();
+    };
+    double a = v, b = v * (1 + 1e-9), ga = det(a), gb = det(b);
+    for (int it = 0; it < 30 && std::abs(b - a) > 1e-16 * v && gb != ga; ++it) {
+      const double c = b - gb * (b - a) / (gb - ga);
+      a = b;
+      ga = gb;
+      b = c;
+      gb = det(b);
+    }
+    REQUIRE(std::abs(b - v) <= 1e-9 * v);  // the analysis' crossing, polished
+    return b;
+  };
+  DivergenceReference r{};
+  const auto& row = row_of(stability::analyse_case(definition(tree, {key})), "divergence_recovery", "SP");
+  REQUIRE(row.status == "ok");
+  r.engine = row.derivative;
+  if (report_steps)
+    for (const double rel : {1e-2, 3e-2, 0.1}) {
+      const double H = rel * std::abs(theta);
+      double y[6];
+      int k = 0;
+      for (const double o : {-3 * H, -2 * H, -H, H, 2 * H, 3 * H}) y[k++] = polished(theta + o);
+      fmt::print("{} -> SP divergence recovery, H {} theta: 4th-order difference {:.10g}, 6th-order {:.10g}\n", key,
+                 rel, (8 * (y[3] - y[2]) - (y[4] - y[1])) / (12 * H),
+                 (45 * (y[3] - y[2]) - 9 * (y[4] - y[1]) + (y[5] - y[0])) / (60 * H));
+    }
+  constexpr double range = 0.06;
+  constexpr int points = 41;
+  std::vector<double> xs, ys;
+  for (int j = 0; j < points; ++j) {
+    xs.push_back(range * (2.0 * j / (points - 1) - 1.0));  // x = theta' / theta - 1 in [-range, range]
+    ys.push_back(polished(theta * (1 + xs.back())));
+  }
+  for (const int degree : {6, 8}) {
+    Eigen::MatrixXd A(points, degree + 1);
+    Eigen::VectorXd b(points);
+    for (int i = 0; i < points; ++i) {
+      for (int d = 0; d <= degree; ++d) A(i, d) = std::pow(xs[static_cast<std::size_t>(i)] / range, d);
+      b(i) = ys[static_cast<std::size_t>(i)] - ys[points / 2];
+    }
+    const double slope = A.colPivHouseholderQr().solve(b)(1) / (range * theta);
+    (degree == 6 ? r.degree6 : r.degree8) = slope;
+  }
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("baseline SP divergence recovery: derivatives to EI and pitch inertia against polished whole analyses",
+          "[sensitivity][whole]") {
   const auto tree = config_tree("baseline");
   for (const std::string key : {"wing.EI", "fuselage.pitch_inertia"}) {
-    const double theta = *study::find_path(tree, key)->as_number();
-    const auto polished = [&](double x) {
-      study::Value t = tree;
-      study::set_path(t, key, study::Value::number(x));
-      const auto d = study::parse_case_config(t, cache()).definition;
-      const double v = row_of(stability::analyse_case(definition(t, {key})), "divergence_recovery", "SP").quantity_value;
-      const auto structure = std::make_shared<const stability::StructuralCase>(stability::build_structure(d));
-      const stability::AeroelasticModel model(d, structure);
-      const auto neutral = stability::neutral_subspace(model);
-      const auto det = [&](double u) {
-        const auto f = stability::rational_form(model.modal_system(u, 1.0, false), neutral, u);
-        return stability::form_at(f, 0.0).real().determinant();
-      };
-      double a = v, b = v * (1 + 1e-9), ga = det(a), gb = det(b);
-      for (int it = 0; it < 30 && std::abs(b - a) > 1e-16 * v && gb != ga; ++it) {
-        const double c = b - gb * (b - a) / (gb - ga);
-        a = b;
-        ga = gb;
-        b = c;
-        gb = det(b);
-      }
-      return b;
-    };
-    fmt::print("{}: engine {:.10g}\n", key, row_of(stability::analyse_case(definition(tree, {key})), "divergence_recovery", "SP").derivative);
-    for (const double rel : {3e-3, 1e-2, 3e-2}) {
-      const double H = rel * std::abs(theta);
-      double y[4];
-      int k = 0;
-      for (const double o : {-2 * H, -H, H, 2 * H}) y[k++] = polished(theta + o);
-      fmt::print("  H {} theta: 4th-order difference of polished crossings {:.10g}\n", rel,
-                 (8 * (y[2] - y[1]) - (y[3] - y[0])) / (12 * H));
-    }
+    const auto r = sp_divergence_reference(tree, key, false);
+    if (std::getenv("CCFLUTTER_SENSITIVITY_REPORT"))
+      fmt::print("{} -> SP divergence recovery: engine {:.10g}, least squares degree 6 {:.10g} (rel {:.2e}), degree 8 "
+                 "{:.10g} (rel {:.2e})\n",
+                 key, r.engine, r.degree6, std::abs(r.engine / r.degree6 - 1), r.degree8, std::abs(r.engine / r.degree8 - 1));
+    INFO(key << ": engine " << r.engine << ", least squares of degree 6 " << r.degree6 << ", of degree 8 " << r.degree8);
+    CHECK(std::abs(r.degree6 - r.degree8) <= 1e-5 * std::abs(r.degree6));
+    CHECK(std::abs(r.engine - r.degree6) <= 1e-5 * std::abs(r.degree6));
+    CHECK(std::abs(r.engine - r.degree8) <= 1e-5 * std::abs(r.degree8));
+  }
+}
+
+// The differences of polished crossings against their step (why the test above fits instead). A
+// diagnostic, not run by default: build/test_stability "[.divergence_steps]".
+TEST_CASE("SP divergence recovery: differences of polished whole analyses against their step", "[.divergence_steps]") {
+  const auto tree = config_tree("baseline");
+  for (const std::string key : {"wing.EI", "fuselage.pitch_inertia"}) {
+    const auto r = sp_divergence_reference(tree, key, true);
+    fmt::print("{}: engine {:.10g}, least squares (degree 6, 8) {:.10g}, {:.10g}\n", key, r.engine, r.degree6, r.degree8);
   }
 }
