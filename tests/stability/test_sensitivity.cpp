@@ -250,8 +250,11 @@ void report(const std::vector<Agreement>& all) {
 /// where it is 0); below that the reference itself is at its noise floor: the events of whole
 /// analyses are refined to kCrossingTolerance (1e-10) relative, so the 4th-order difference
 /// (1, -8, 8, -1)/(12 H) of four of them is uncertain by up to 1.5 kCrossingTolerance |y| / H
-/// (with H = 1e-2 theta: 1.5e-8 of |y / theta|). Checked to that resolution, or to 1e-9 of
-/// |y / theta| where that is larger.
+/// (with H = 1e-2 theta: 1.5e-8 of |y / theta|). Checked here to that resolution, or to 1e-9 of
+/// |y / theta| where that is larger; every such row of the baseline with a nonzero derivative is
+/// held to 1e-5 by a test of its own with a reference that resolves it (the sweep's at H = 0.1
+/// deg, cmu_mach2's 1T rows on the continued table, the SP divergence recovery's to EI and pitch
+/// inertia by least squares of polished crossings).
 ///
 /// The location of an interior minimum, -zeta_Vtheta / zeta_VV, is a ratio of two second
 /// derivatives of a damping curve that is flat there (analytic second derivatives of the root;
