@@ -88,11 +88,22 @@ struct Lookups {
   std::vector<const std::vector<double>*> grids;
 };
 
+/// The normal Mach number of the strips at airspeed v (as the model's build).
+double normal_mach(const CaseDefinition& c, double v) {
+  const bool section = c.support == structure::Support::Section;
+  return v * std::cos(section ? 0.0 : c.wing.sweep) / c.flight.speed_of_sound;
+}
+
+/// Lookup `index` of lookups() at airspeed v: 0 the normal Mach number, i > 0 C_mu of strip i - 1.
+double lookup_value(const CaseDefinition& c, double v, int index) {
+  const double mach = normal_mach(c, v);
+  return index == 0 ? mach : aero::blowing_cmu(c.blowing, mach, index - 1, c.wing.elements);
+}
+
 Lookups lookups(const CaseDefinition& c, double v) {
   Lookups l;
   const bool section = c.support == structure::Support::Section;
-  const double sweep = section ? 0.0 : c.wing.sweep;
-  const double mach = v * std::cos(sweep) / c.flight.speed_of_sound;
+  const double mach = normal_mach(c, v);
   l.low_mach = c.aero.model == aero::AeroModel::Leishman && mach < aero::kLeishmanMinMach;
   if (!c.airfoil.table) return l;
   const auto& t = *c.airfoil.table;
@@ -103,7 +114,7 @@ Lookups lookups(const CaseDefinition& c, double v) {
   const bool uniform = std::all_of(f.begin(), f.end(), [&](double x) { return x == f.front(); });
   const int strips = uniform ? 1 : c.wing.elements;
   for (int e = 0; e < strips; ++e) {
-    l.values.push_back(aero::blowing_cmu(c.blowing, mach, e, c.wing.elements));
+    l.values.push_back(lookup_value(c, v, e + 1));
     l.grids.push_back(&t.cmu);
   }
   return l;
@@ -142,14 +153,7 @@ GridLine grid_line_between(const CaseDefinition& c, double a, double b) {
 /// The airspeed in [a, b] where lookup `line` of `c` meets its grid value (bisection to
 /// rounding: lookups are monotone in airspeed); NaN when [a, b] does not bracket it.
 double on_grid_line(const CaseDefinition& c, const GridLine& line, double a, double b) {
-  // The one lookup of `line` (lookups' index: 0 the normal Mach number, i > 0 C_mu of strip i - 1).
-  const bool section = c.support == structure::Support::Section;
-  const double cos_sweep = std::cos(section ? 0.0 : c.wing.sweep);
-  const auto f = [&](double v) {
-    const double mach = v * cos_sweep / c.flight.speed_of_sound;  // as lookups()
-    const double x = line.index == 0 ? mach : aero::blowing_cmu(c.blowing, mach, line.index - 1, c.wing.elements);
-    return x - line.value;
-  };
+  const auto f = [&](double v) { return lookup_value(c, v, line.index) - line.value; };
   double fa = f(a);
   if ((fa < 0) == (f(b) < 0)) return std::nan("");
   for (int it = 0; it < 200 && b - a > 1e-15 * std::abs(b); ++it) {
