@@ -735,6 +735,100 @@ TEST_CASE("status not_located: a corner minimum whose one-sided slopes cannot be
   }
 }
 
+TEST_CASE("status repeated_root: required damping of a pitch pair that splits on the positive real axis",
+          "[sensitivity]") {
+  // Quasi-steady aerodynamics with the elastic axis at a = 0.25 (between mid-chord and the
+  // three-quarter chord): the pitch damping moment pi rho b^3 U (1/2 - a) 2a theta' is
+  // destabilising, and the aerodynamic stiffness brings the pitch frequency to zero towards
+  // divergence. With omega_h = 300 rad/s (3 omega_theta) the plunge mode stays away and with
+  // mass_ratio 1 the negative damping is large: the 1T pair meets the real axis at p = 3.05 rad/s,
+  // V_s = 39.9636 m/s, and splits into two unstable real roots. Its least damping is then a real
+  // root (zeta = -1, `real_root`), and its required structural damping is 1, the limit of zeta
+  // at the split (the analysis refines the split to rounding). The engine refines that minimum
+  // from the mode's least oscillatory airspeed of the sweep; an airspeed of the sweep is put at
+  // the split (bisected to adjacent doubles on the discriminant of the pair, solve_pair, on its
+  // complex side), so that this airspeed is the split itself, where the root is a defective
+  // double root to rounding: its separation 1 / (|y| ||T_p||) is 2e-8 to 4e-7 there (Newton's
+  // rounding floor at a Jordan block, from many starts and airspeeds within a few ulps of V_s),
+  // below kRepeatedRootSeparation = 1e-6. The required damping rows are `repeated_root`, NaN.
+  // (With the repeated check of Engine::repeated disabled they are `not_located`; so are they
+  // without the airspeed at the split, refined from the grid point 35 m/s, 12 % below it.) Every
+  // other row (1T real_root and sweep_end, the 1B rows) is that of the case without the airspeed.
+  const std::vector<std::string> keys{"section.omega_h", "section.omega_theta"};
+  auto tree = section_tree({{"aero.model", "quasi_steady"}, {"section.elastic_axis", "0.25"},
+                            {"section.omega_h", "300"}, {"section.mass_ratio", "1"},
+                            {"flight.velocity", "{start: 5, stop: 60, num: 12}"}});
+  const auto plain = stability::analyse_case(definition(tree, keys));
+  REQUIRE(plain.status == stability::CaseStatus::Ok);
+  REQUIRE(plain.mode_label.size() == 2);
+  const auto pitch = std::find(plain.mode_label.begin(), plain.mode_label.end(), "1T") - plain.mode_label.begin();
+  REQUIRE(pitch < 2);
+  const auto& split = plain.min_damping[static_cast<std::size_t>(pitch)];
+  REQUIRE(split.mode == "1T");
+  REQUIRE(split.damping == -1.0);
+  REQUIRE(split.required_structural_damping == 1.0);
+  REQUIRE(split.velocity == Approx(39.9636).epsilon(1e-5));
+
+  // The split to adjacent doubles: the pair's discriminant < 0 (complex) at `a`, > 0 at `b`.
+  const auto d = definition(tree, keys);
+  const auto structure = std::make_shared<const stability::StructuralCase>(stability::build_structure(d));
+  const stability::AeroelasticModel model(d, structure);
+  const auto discriminant = [&](double v) {
+    const auto form = stability::rational_form(model.modal_system(v, 1.0, false), std::nullopt, v);
+    const auto pair = stability::solve_pair(form, 3.0, 1.0, 10.0);
+    REQUIRE(pair.converged());
+    return pair.discriminant;
+  };
+  double a = split.velocity * (1 - 1e-6), b = split.velocity * (1 + 1e-6);
+  REQUIRE(discriminant(a) < 0);
+  REQUIRE(discriminant(b) > 0);
+  for (double m = 0.5 * (a + b); m > a && m < b; m = 0.5 * (a + b)) (discriminant(m) < 0 ? a : b) = m;
+
+  std::vector<double> velocity = plain.velocity;
+  velocity.insert(std::upper_bound(velocity.begin(), velocity.end(), a), a);
+  study::Value list = study::Value::sequence();
+  for (const double v : velocity) list.push_back(study::Value::number(v));
+  study::set_path(tree, "flight.velocity", list);
+  const auto r = stability::analyse_case(definition(tree, keys));
+  REQUIRE(r.status == stability::CaseStatus::Ok);
+  const auto at = static_cast<Eigen::Index>(std::find(r.velocity.begin(), r.velocity.end(), a) - r.velocity.begin());
+  REQUIRE(at < static_cast<Eigen::Index>(r.velocity.size()));
+  REQUIRE(r.eigenvalue(at, pitch).imag() != 0.0);  // still the oscillatory pair: the least oscillatory point
+
+  for (const auto& key : keys) {
+    INFO(key);
+    const auto* required = find_row(r, key, "required_structural_damping", "1T");
+    REQUIRE(required);
+    CHECK(required->status == "repeated_root");
+    CHECK(std::isnan(required->derivative));
+    CHECK(std::isnan(required->normalised));
+    CHECK(required->quantity_value == 1.0);
+    // The least damping itself is the real root after the split.
+    for (const char* q : {"least_damping", "least_damping_velocity"}) {
+      const auto* s = find_row(r, key, q, "1T");
+      REQUIRE(s);
+      CHECK(s->status == "real_root");
+    }
+    const auto* plunge = find_row(r, key, "least_damping", "1B");
+    REQUIRE(plunge);
+    CHECK(plunge->status == "ok");
+    CHECK(std::isfinite(plunge->derivative));
+  }
+  // Every other row is that of the case without the airspeed at the split.
+  REQUIRE(r.sensitivities.size() == plain.sensitivities.size());
+  for (std::size_t i = 0; i < r.sensitivities.size(); ++i) {
+    const auto &s = r.sensitivities[i], &base = plain.sensitivities[i];
+    INFO(s.parameter << " -> " << s.quantity << " (" << s.mode << "): " << s.status << ", without " << base.status);
+    REQUIRE((s.parameter == base.parameter && s.quantity == base.quantity && s.mode == base.mode));
+    if (s.quantity == "required_structural_damping" && s.mode == "1T") continue;
+    CHECK(s.status == base.status);
+    if (std::isnan(base.derivative))
+      CHECK(std::isnan(s.derivative));
+    else
+      CHECK(s.derivative == Approx(base.derivative).epsilon(1e-12).margin(1e-300));
+  }
+}
+
 // The SP divergence recovery's derivatives to EI and pitch inertia (normalised 7.5e-6 and 8e-6,
 // below check_agreement's 1e-4: held there to the absolute floor only). A central difference of
 // whole analyses cannot resolve them: the crossings are refined to 1e-10, and even polished to
