@@ -872,7 +872,8 @@ DivergenceReference sp_divergence_reference(const study::Value& tree, const std:
     return b;
   };
   DivergenceReference r{};
-  const auto& row = row_of(stability::analyse_case(definition(tree, {key})), "divergence_recovery", "SP");
+  const auto result = stability::analyse_case(definition(tree, {key}));
+  const auto& row = row_of(result, "divergence_recovery", "SP");
   REQUIRE(row.status == "ok");
   r.engine = row.derivative;
   if (report_steps)
