@@ -967,7 +967,11 @@ class Engine {
     const int k = real ? (j >= 0 ? least_oscillatory_point(j) : -1) : -2;
     const double start = k >= 0 ? in_.velocity[static_cast<std::size_t>(k)] : md.velocity;
     const double target = real ? -required : md.damping;
-    if (j >= 0 && k != -1 && (!real || required > 0)) {
+    // A pair that splits on the positive real axis: its damping runs to -1 at the split, so the
+    // required damping is pinned at 1, whatever the parameter does while the split stays on that
+    // side (and whatever the grid: the least oscillatory airspeed of the sweep is only near it).
+    const bool pinned = real && required == 1.0;
+    if (j >= 0 && k != -1 && (!real || required > 0) && !pinned) {
       try {
         m = oscillatory_minimum(j, start);
       } catch (const std::exception&) {
@@ -988,6 +992,7 @@ class Engine {
     }
     // Required damping max(0, -min zeta) over the oscillatory airspeeds.
     if (required == 0.0) return add_all(kRequired, md.mode, md.velocity, 0.0, 0.0, kOk);
+    if (pinned) return add_all(kRequired, md.mode, md.velocity, 1.0, 0.0, kRealRoot);
     add_minimum(kRequired, md.mode, m, md.velocity, m.status == kOk ? -m.zeta : required, m.value, -1.0, false);
   }
 

@@ -738,7 +738,7 @@ TEST_CASE("status not_located: a corner minimum whose one-sided slopes cannot be
   }
 }
 
-TEST_CASE("status repeated_root: required damping of a pitch pair that splits on the positive real axis",
+TEST_CASE("a pair that splits on the positive real axis: its required damping is pinned at 1 on any grid",
           "[sensitivity]") {
   // Quasi-steady aerodynamics with the elastic axis at a = 0.25 (between mid-chord and the
   // three-quarter chord): the pitch damping moment pi rho b^3 U (1/2 - a) 2a theta' is
@@ -747,16 +747,12 @@ TEST_CASE("status repeated_root: required damping of a pitch pair that splits on
   // mass_ratio 1 the negative damping is large: the 1T pair meets the real axis at p = 3.05 rad/s,
   // V_s = 39.9636 m/s, and splits into two unstable real roots. Its least damping is then a real
   // root (zeta = -1, `real_root`), and its required structural damping is 1, the limit of zeta
-  // at the split (the analysis refines the split to rounding). The engine refines that minimum
-  // from the mode's least oscillatory airspeed of the sweep; an airspeed of the sweep is put at
-  // the split (bisected to adjacent doubles on the discriminant of the pair, solve_pair, on its
-  // complex side), so that this airspeed is the split itself, where the root is a defective
-  // double root to rounding: its separation 1 / (|y| ||T_p||) is 2e-8 to 4e-7 there (Newton's
-  // rounding floor at a Jordan block, from many starts and airspeeds within a few ulps of V_s),
-  // below kRepeatedRootSeparation = 1e-6. The required damping rows are `repeated_root`, NaN.
-  // (With the repeated check of Engine::repeated disabled they are `not_located`; so are they
-  // without the airspeed at the split, refined from the grid point 35 m/s, 12 % below it.) Every
-  // other row (1T real_root and sweep_end, the 1B rows) is that of the case without the airspeed.
+  // at the split: pinned there, derivative 0 (`real_root`). The same rows come out on a grid with
+  // an airspeed put at the split itself (bisected to adjacent doubles on the discriminant of the
+  // pair, solve_pair, on its complex side), where the root is a defective double root to rounding
+  // (separation 1 / (|y| ||T_p||) 2e-8 to 4e-7): refined from there the row was `repeated_root`,
+  // and from the grid point 35 m/s (12 % below V_s) `not_located`: a status that changed with
+  // the grid.
   const std::vector<std::string> keys{"section.omega_h", "section.omega_theta"};
   auto tree = section_tree({{"aero.model", "quasi_steady"}, {"section.elastic_axis", "0.25"},
                             {"section.omega_h", "300"}, {"section.mass_ratio", "1"},
@@ -798,32 +794,30 @@ TEST_CASE("status repeated_root: required damping of a pitch pair that splits on
   REQUIRE(at < static_cast<Eigen::Index>(r.velocity.size()));
   REQUIRE(r.eigenvalue(at, pitch).imag() != 0.0);  // still the oscillatory pair: the least oscillatory point
 
-  for (const auto& key : keys) {
-    INFO(key);
-    const auto* required = find_row(r, key, "required_structural_damping", "1T");
-    REQUIRE(required);
-    CHECK(required->status == "repeated_root");
-    CHECK(std::isnan(required->derivative));
-    CHECK(std::isnan(required->normalised));
-    CHECK(required->quantity_value == 1.0);
-    // The least damping itself is the real root after the split.
-    for (const char* q : {"least_damping", "least_damping_velocity"}) {
-      const auto* s = find_row(r, key, q, "1T");
-      REQUIRE(s);
-      CHECK(s->status == "real_root");
+  for (const auto* c : {&plain, &r})
+    for (const auto& key : keys) {
+      INFO(key << (c == &r ? ", with the airspeed at the split" : ""));
+      const auto* required = find_row(*c, key, "required_structural_damping", "1T");
+      REQUIRE(required);
+      CHECK(required->status == "real_root");
+      CHECK(required->derivative == 0.0);
+      CHECK(required->quantity_value == 1.0);
+      for (const char* q : {"least_damping", "least_damping_velocity"}) {
+        const auto* s = find_row(*c, key, q, "1T");
+        REQUIRE(s);
+        CHECK(s->status == "real_root");
+      }
+      const auto* plunge = find_row(*c, key, "least_damping", "1B");
+      REQUIRE(plunge);
+      CHECK(plunge->status == "ok");
+      CHECK(std::isfinite(plunge->derivative));
     }
-    const auto* plunge = find_row(r, key, "least_damping", "1B");
-    REQUIRE(plunge);
-    CHECK(plunge->status == "ok");
-    CHECK(std::isfinite(plunge->derivative));
-  }
-  // Every other row is that of the case without the airspeed at the split.
+  // Every row is the same on both grids.
   REQUIRE(r.sensitivities.size() == plain.sensitivities.size());
   for (std::size_t i = 0; i < r.sensitivities.size(); ++i) {
     const auto &s = r.sensitivities[i], &base = plain.sensitivities[i];
     INFO(s.parameter << " -> " << s.quantity << " (" << s.mode << "): " << s.status << ", without " << base.status);
     REQUIRE((s.parameter == base.parameter && s.quantity == base.quantity && s.mode == base.mode));
-    if (s.quantity == "required_structural_damping" && s.mode == "1T") continue;
     CHECK(s.status == base.status);
     if (std::isnan(base.derivative))
       CHECK(std::isnan(s.derivative));
