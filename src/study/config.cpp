@@ -728,7 +728,7 @@ stability::SensitivityParameter sensitivity_parameter(const Value& tree, const s
   // The step is relative to |theta|; at theta = 0 to the parameter's own scale: 1 config unit,
   // or 1 rad for an angle in degrees (the model sees it through sines and cosines, and a step of
   // 1e-4 deg would leave its tiny change to the system at the rounding of the assembly).
-  const double scale = theta != 0 ? std::abs(theta) : (p.units == "deg" ? 180.0 / 3.14159265358979323846 : 1.0);
+  const double scale = theta != 0 ? std::abs(theta) : (p.units == "deg" ? 1.0 / units::kDegree : 1.0);
   const auto stencil = [&](double h, std::shared_ptr<const stability::CaseDefinition> plus) {
     p.step = h;
     p.stencil.clear();
